@@ -7,10 +7,12 @@ Newton–Euler code (liftsim.model.newton_euler) from `model.bodies` and the joi
 
 Checked at the optimisation's own time sequences (`nodes`), seed §3.2:
 - wrist start/end (seed eq. 18): wrist(q(0)) = start, wrist(q(T)) = end, |Δ| ≤ TOL_POS_M;
-- elevating (seed eq. 17): y_wrist(t_j) − y_wrist(t_{j−1}) ≥ −TOL_POS_M;
+- elevating (seed eq. 17, relaxed above the destination as docs/engine.md, "Surfaces", says):
+  y_wrist(t_j) ≥ min(y_wrist(t_{j−1}), y_end) − TOL_POS_M;
 - ranges of motion and torque limits (seed eq. 13), within the solver's bound tolerance;
 - collision (seed eqs. 20–22): the shank, thigh and trunk *line segments* (the whole segment,
-  not a few points on it) do not enter the box rectangle (COM at the wrist, depth × height),
+  not a few points on it) do not enter the box rectangle (centre at the wrist plus
+  `model.box_grip_m`, depth × height),
   penetration ≤ TOL_COLLISION_M; the box bottom stays above the floor;
 - inverse dynamics (seed eq. 19): nodes hold angles and torques only, so q̇ and q̈ come from
   the dense trajectory by central finite differences (step h = the sample spacing); the
@@ -67,12 +69,17 @@ def _segment_penetration(a, b, box) -> float:
     return float(depth.max())
 
 
-def _fd_torques(t, q, p, m_box, step: int, ks):
+def _grip(model: dict) -> np.ndarray:
+    g = model.get("box_grip_m") or {"x": 0.0, "y": 0.0}
+    return np.array([float(g["x"]), float(g["y"])])
+
+
+def _fd_torques(t, q, p, m_box, step: int, ks, grip=(0.0, 0.0)):
     """Newton–Euler torques at samples ks with central differences of spacing step·h."""
     h = (t[-1] - t[0]) / (len(t) - 1) * step
     qd = (q[ks + step] - q[ks - step]) / (2 * h)
     qdd = (q[ks + step] - 2 * q[ks] + q[ks - step]) / h**2
-    return np.array([inverse_dynamics_ne(q[k], qd[i], qdd[i], p, m_box) for i, k in enumerate(ks)])
+    return np.array([inverse_dynamics_ne(q[k], qd[i], qdd[i], p, m_box, grip) for i, k in enumerate(ks)])
 
 
 def check_result_constraints(result: dict) -> list[str]:
@@ -95,9 +102,11 @@ def check_result_constraints(result: dict) -> list[str]:
         err = float(np.max(np.abs(wrist_n[i] - target)))
         if err > TOL_POS_M:
             out.append(f"wrist {field}: {wrist_n[i].round(6).tolist()} vs target {target.tolist()} (|Δ|={err:.2e} m)")
-    dy = np.diff(wrist_n[:, 1])
-    for j in np.flatnonzero(dy < -TOL_POS_M):
+    y_end = float(task["end"]["y"])
+    dy = wrist_n[1:, 1] - np.minimum(wrist_n[:-1, 1], y_end)
+    for j in np.flatnonzero(dy < -TOL_POS_M - 1e-3 / 2):  # 0.5 mm: the smooth min of the NLP's row
         out.append(f"elevating: wrist drops {-dy[j]:.2e} m between nodes {j} and {j + 1}")
+    grip = _grip(model)
 
     for i, joint in enumerate(JOINTS):
         lo, hi = model["joint_ranges_deg"][joint]
@@ -112,7 +121,7 @@ def check_result_constraints(result: dict) -> list[str]:
     floor_y = -float(model["ankle_height"])
     head_len = p[4 * BODIES.index("head")]
     for j, k in enumerate(kin_n):
-        w = wrist_n[j]
+        w = wrist_n[j] + grip
         box = (w[0] - depth / 2, w[0] + depth / 2, w[1] - height / 2, w[1] + height / 2)
         if box[2] < floor_y - TOL_POS_M:
             out.append(f"box below the floor at node {j}: bottom y = {box[2]:.4f} m < {floor_y:.4f} m")
@@ -137,8 +146,8 @@ def check_result_constraints(result: dict) -> list[str]:
         out.append(f"trajectory.points differ from the kinematics of trajectory.joint_angles_deg by {worst:.2e} m")
 
     ks = np.arange(2, len(t) - 2)  # interior samples where both stencils fit
-    tau_h = _fd_torques(t, q, p, m_box, 1, ks)
-    tau_2h = _fd_torques(t, q, p, m_box, 2, ks)
+    tau_h = _fd_torques(t, q, p, m_box, 1, ks, grip)
+    tau_2h = _fd_torques(t, q, p, m_box, 2, ks, grip)
     curvature = np.abs(tau[ks + 2] - 2 * tau[ks] + tau[ks - 2])  # FD error scale at kinks of τ(t)
     allowed = np.abs(tau_h - tau_2h) + 0.5 * curvature + TOL_TAU_NM
     bad = np.abs(tau[ks] - tau_h) > allowed

@@ -22,14 +22,17 @@ import numpy as np
 
 from liftsim.model.body import JOINTS
 from liftsim.problem import constraints as con
-from liftsim.result import N_SAMPLES, evaluate
+from liftsim.result import N_SAMPLES, evaluate_task
 
 CHECK_SAMPLES = 2 * (N_SAMPLES - 1) + 1  # every result sample and the midpoints between them
-MAX_ROUNDS = 4
+MAX_ROUNDS = 6
 SLOT_SIZES = (4, 12)  # check-slot solvers: the smallest that holds the times found is used
 TOL_TORQUE_FRAC = 1e-6  # of the joint's torque scale
 TOL_ROM_RAD = 1e-7
 TOL_COLLISION_M = 1e-5
+# a box that lifts off from (or settles onto) its surface touches it: a clearance of −1 mm there
+# is contact, within the smoothing of the NLP's surface rows (constraints.CONTACT_TOL_M)
+TOL_SURFACE_M = 1e-3
 _COLLISION_SCORE_M = 0.01  # 1 cm of penetration ranks with 1 % of a torque scale (selection only)
 
 
@@ -37,14 +40,18 @@ def sample_violations(built, x, rt) -> dict:
     """Violations on the check samples of resolved task `rt`: per sample the worst torque excess
     (fraction of the joint's torque scale), range excess (rad) and penetration (m), and where the
     worst are."""
-    task, p_body = rt.task, rt.p_body
-    t = np.linspace(0.0, task.duration, CHECK_SAMPLES)
+    t = np.linspace(0.0, rt.task.duration, CHECK_SAMPLES)
     q, qd, qdd = built.dense(x, rt.P, t)
-    ev = evaluate(q, qd, qdd, p_body, task.box.mass)
+    ev = evaluate_task(rt, q, qd, qdd)
     lo_t, hi_t, lo_q, hi_q, scale = rt.torque_lo, rt.torque_hi, rt.rom_lo, rt.rom_hi, rt.torque_scale
     tau_excess = np.maximum((ev["tau"] - hi_t) / scale, (lo_t - ev["tau"]) / scale)  # (n, 5)
     rom_excess = np.maximum(q - hi_q, lo_q - q)
-    margins = con.collision_margins_exact_batch(ev["points"], ev["phi"], p_body, task.box.depth, task.box.height)
+    margins = con.collision_margins_exact_batch(ev["points"], ev["phi"], rt.P)
+    # the box rests on its surfaces at t = 0 and t = T (contact, not penetration): the NLP's own
+    # rows hold those two instants (constraints.clearance_lower_bounds)
+    nb = len(con.COLLISION_SEGMENTS)
+    margins[[0, -1], nb:] = np.maximum(margins[[0, -1], nb:], 0.0)
+    margins[:, nb:] = np.where(margins[:, nb:] > -TOL_SURFACE_M, np.maximum(margins[:, nb:], 0.0), margins[:, nb:])
     pen = -margins.min(axis=1)
     score = np.maximum.reduce([np.where(tau_excess.max(1) > TOL_TORQUE_FRAC, tau_excess.max(1), 0.0),
                                np.where(rom_excess.max(1) > TOL_ROM_RAD, rom_excess.max(1), 0.0),
@@ -57,20 +64,25 @@ def sample_violations(built, x, rt) -> dict:
              "range_over_limit_deg": float(np.degrees(max(0.0, rom_excess[k_q, j_q]))),
              "range_joint": JOINTS[j_q], "range_t_s": float(t[k_q]),
              "penetration_m": float(max(0.0, pen[k_c])),
-             "penetration_segment": con.COLLISION_SEGMENTS[int(np.argmin(margins[k_c]))],
+             "penetration_segment": con.CLEARANCES[int(np.argmin(margins[k_c]))],
              "penetration_t_s": float(t[k_c])}
     return {"t": t, "score": score, "worst": worst}
 
 
 def new_check_times(viol: dict, have: list[float], room: int) -> list[float]:
-    """Up to `room` sample times where the violation peaks (local maxima, worst first), not
-    already among `have`."""
+    """Up to `room` sample times not already among `have`: where the violation peaks (local
+    maxima, worst first), then the first and last sample of each violated stretch, so that a
+    stretch (the box's corner passing a surface's edge, say) is held at both ends at once rather
+    than one instant per round."""
     s, t = viol["score"], viol["t"]
     peaks = [k for k in np.flatnonzero(s > 0)
              if s[k] >= s[max(k - 1, 0)] and s[k] >= s[min(k + 1, len(s) - 1)]]
     peaks.sort(key=lambda k: -s[k])
+    bad = s > 0
+    edges = [k for k in np.flatnonzero(bad) if not bad[max(k - 1, 0)] or not bad[min(k + 1, len(s) - 1)]
+             or k in (0, len(s) - 1)]
     out: list[float] = []
-    for k in peaks:
+    for k in peaks + sorted(edges, key=lambda k: -s[k]):
         if len(out) >= room:
             break
         if all(abs(t[k] - h) > 1e-9 for h in have + out):
@@ -90,8 +102,9 @@ def describe(worst: dict, body) -> str:
         parts.append(f"{worst['range_joint']} angle leaves its range by {worst['range_over_limit_deg']:.2f}° "
                      f"at t = {worst['range_t_s']:.2f} s")
     if worst["penetration_m"] > TOL_COLLISION_M:
-        parts.append(f"the box enters the {worst['penetration_segment']} by {1000 * worst['penetration_m']:.1f} mm "
-                     f"at t = {worst['penetration_t_s']:.2f} s")
+        what = worst["penetration_segment"]
+        what = f"the box enters the {what}" if what in con.COLLISION_SEGMENTS else f"the {what} is breached"
+        parts.append(f"{what} by {1000 * worst['penetration_m']:.1f} mm at t = {worst['penetration_t_s']:.2f} s")
     return "; ".join(parts)
 
 

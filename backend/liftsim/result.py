@@ -32,12 +32,15 @@ def _map(f, n):
     return _MAPPED[key]
 
 
-def evaluate(q, qd, qdd, p_body, m_box) -> dict:
-    """Batch evaluation on (n, 5) arrays: torques, static torques, points, COMs, angles."""
+def evaluate(q, qd, qdd, p_body, m_box, grip=(0.0, 0.0)) -> dict:
+    """Batch evaluation on (n, 5) arrays: torques, static torques, points, COMs, angles. The
+    torques hold the box at `grip` from the wrist (model/dynamics.py grip_torques)."""
     n = q.shape[0]
     Q, Qd, Qdd = q.T, qd.T, qdd.T
-    tau = np.asarray(_map(dyn.inverse_dynamics, n)(Q, Qd, Qdd, p_body, m_box)).T
-    tau_s = np.asarray(_map(dyn.gravity_torques, n)(Q, p_body, m_box)).T
+    zero = np.zeros_like(Q)
+    g_map = _map(dyn.grip_torques, n)
+    tau = np.asarray(_map(dyn.inverse_dynamics, n)(Q, Qd, Qdd, p_body, m_box) + g_map(Q, Qd, Qdd, p_body, m_box, grip)).T
+    tau_s = np.asarray(_map(dyn.gravity_torques, n)(Q, p_body, m_box) + g_map(Q, zero, zero, p_body, m_box, grip)).T
     pts = np.asarray(_map(kin.joint_positions, n)(Q, p_body)).reshape(2, 6, n, order="F")
     coms = np.asarray(_map(kin.segment_coms, n)(Q, p_body)).reshape(2, 6, n, order="F")
     phi = np.asarray(_map(kin.segment_angles, n)(Q)).T
@@ -48,10 +51,10 @@ def evaluate(q, qd, qdd, p_body, m_box) -> dict:
 def constraint_report(rt, q_nodes, tau_nodes, qd_nodes, qdd_nodes) -> dict:
     """Independent re-evaluation of every constraint at the nodes; returns max violations."""
     task = rt.task
-    ev = evaluate(q_nodes, qd_nodes, qdd_nodes, rt.p_body, task.box.mass)
+    ev = evaluate_task(rt, q_nodes, qd_nodes, qdd_nodes)
     wr = ev["points"][:, 5, :]
     lo_q, hi_q, lo_t, hi_t = rt.rom_lo, rt.rom_hi, rt.torque_lo, rt.torque_hi
-    coll = con.collision_margins_exact_batch(ev["points"], ev["phi"], rt.p_body, task.box.depth, task.box.height)
+    coll = con.collision_margins_exact_batch(ev["points"], ev["phi"], rt.P)
     v = {
         "inverse_dynamics_Nm": float(np.abs(tau_nodes - ev["tau"]).max()),
         "wrist_start_m": float(np.hypot(wr[0, 0] - task.start.x, wr[1, 0] - task.start.y)),
@@ -60,7 +63,7 @@ def constraint_report(rt, q_nodes, tau_nodes, qd_nodes, qdd_nodes) -> dict:
         "rom_rad": float(max(0.0, (lo_q - q_nodes).max(), (q_nodes - hi_q).max())),
         "torque_Nm": float(max(0.0, (lo_t - tau_nodes).max(), (tau_nodes - hi_t).max())),
         "collision_m": float(max(0.0, -coll.min())),
-        "floor_m": float(max(0.0, (-rt.body.ankle_height) - (wr[1] - task.box.height / 2).min())),
+        "floor_m": float(max(0.0, (-rt.body.ankle_height) - (wr[1] + task.grip.y - task.box.height / 2).min())),
     }
     return v
 
@@ -69,24 +72,33 @@ def limit_check_report(rt, states) -> dict:
     """Torque-limit, ROM and collision violations at the extra check times (recomputed with
     numpy, the collision with the exact test)."""
     q, qd, qdd = states
-    ev = evaluate(q, qd, qdd, rt.p_body, rt.task.box.mass)
+    ev = evaluate_task(rt, q, qd, qdd)
     tau = ev["tau"]
     lo_q, hi_q, lo_t, hi_t = rt.rom_lo, rt.rom_hi, rt.torque_lo, rt.torque_hi
-    coll = con.collision_margins_exact_batch(ev["points"], ev["phi"], rt.p_body, rt.task.box.depth,
-                                             rt.task.box.height)
+    coll = con.collision_margins_exact_batch(ev["points"], ev["phi"], rt.P)
     return {"torque_checks_Nm": float(max(0.0, (lo_t - tau).max(), (tau - hi_t).max())),
             "rom_checks_rad": float(max(0.0, (lo_q - q).max(), (q - hi_q).max())),
             "collision_checks_m": float(max(0.0, -coll.min()))}
 
 
-def dense_clearance(ev: dict, t, p_body, depth: float, height: float) -> dict:
-    """Smallest exact body–box clearance (separating-axis margin of seed eqs. (20)–(22), not
-    smoothed) over the dense samples, its time and segment; negative = penetration. The NLP
-    imposes collision at its nodes (and paper `limit_checks: "dense"` check times) only."""
-    m = con.collision_margins_exact_batch(ev["points"], ev["phi"], p_body, depth, height)
-    k, i = np.unravel_index(int(np.argmin(m)), m.shape)
+def dense_clearance(ev: dict, t, P) -> dict:
+    """Smallest exact clearance over the dense samples, its time and what it is between: the
+    body–box margin (separating-axis margin of seed eqs. (20)–(22), not smoothed) and the
+    surfaces' (problem/surfaces.py); negative = penetration. `min_dense_clearance_segment` names
+    the body segment nearest the box, as before; the surface clearance is reported beside it."""
+    m = con.collision_margins_exact_batch(ev["points"], ev["phi"], P)
+    nb = len(con.COLLISION_SEGMENTS)
+    k, i = np.unravel_index(int(np.argmin(m[:, :nb])), m[:, :nb].shape)
+    ks, js = np.unravel_index(int(np.argmin(m[:, nb:])), m[:, nb:].shape)
     return {"min_dense_clearance_m": float(m[k, i]), "min_dense_clearance_t_s": float(np.asarray(t)[k]),
-            "min_dense_clearance_segment": con.COLLISION_SEGMENTS[i]}
+            "min_dense_clearance_segment": con.COLLISION_SEGMENTS[i],
+            "min_surface_clearance_m": float(m[ks, nb + js]), "min_surface_clearance_t_s": float(np.asarray(t)[ks]),
+            "min_surface_clearance_of": con.CLEARANCES[nb + js]}
+
+
+def evaluate_task(rt, q, qd, qdd) -> dict:
+    """`evaluate` with the resolved task's body, box mass and grip."""
+    return evaluate(q, qd, qdd, rt.p_body, rt.task.box.mass, (rt.task.grip.x, rt.task.grip.y))
 
 
 def active_limits(t_nodes, q_nodes, tau_nodes, rt) -> list[dict]:
@@ -112,7 +124,7 @@ def build_result(rt, built, x, solver_info: dict) -> dict:
     T = task.duration
     t = np.linspace(0.0, T, N_SAMPLES)
     q, qd, qdd = built.dense(x, P, t)
-    ev = evaluate(q, qd, qdd, p_body, task.box.mass)
+    ev = evaluate_task(rt, q, qd, qdd)
     t_nodes = built.node_times(x, P)
     q_nodes, tau_nodes = built.node_states(x, P)
     qn, qdn, qddn = built.dense(x, P, t_nodes)
@@ -137,13 +149,14 @@ def build_result(rt, built, x, solver_info: dict) -> dict:
         },
         "peak_dense_torque_over_limit": _peak_over_limit(ev["tau"], rt),
         "n_limit_check_times": n_checks,  # extra torque/ROM/collision check times between the nodes
-        **dense_clearance(ev, t, p_body, task.box.depth, task.box.height),
+        **dense_clearance(ev, t, P),
     })
     return {
         "task": normalise_task(task),
-        "model": model_block(body, task.box.mass),
+        "model": model_block(body, task.box.mass, (task.grip.x, task.grip.y)),
         "solver": solver_info,
-        "trajectory": trajectory_block(t, q, qd, qdd, ev, task.box.depth, task.box.height),
+        "trajectory": trajectory_block(t, q, qd, qdd, ev, task.box.depth, task.box.height,
+                                       (task.grip.x, task.grip.y)),
         "nodes": {
             "t": [float(v) for v in t_nodes],
             "joint_angles_deg": series(np.degrees(q_nodes)),

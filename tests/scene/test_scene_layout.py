@@ -6,10 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from liftsim.problem.surfaces import surface_kind
 from liftsim.scene import record_scene
 from liftsim.scene.describe import scene_description
 from liftsim.scene.geometry import (
-    FIGURE_FILL, capsule_mesh, cameras, screen_fraction_of_height, surface_at, torque_share_color, torque_shares,
+    FIGURE_FILL, capsule_mesh, cameras, screen_fraction_of_height, torque_share_color, torque_shares,
 )
 from liftsim.scene.ghost import GhostTrack, ghost_from_result
 
@@ -57,10 +58,10 @@ def test_surfaces_sit_under_the_box_at_start_and_end(seed_like):
     for end, y in (("start", y0), ("end", y1)):
         s = desc["surfaces"][end]
         bottom = y - box_h / 2 + ankle_h
-        assert s["kind"] == surface_at(bottom)
+        assert s["kind"] == surface_kind(bottom)
         if s["kind"] != "floor":
             assert s["height_m"] == pytest.approx(bottom)
-    assert surface_at(0.0) == "floor" and surface_at(0.75) == "table" and surface_at(1.3) == "shelf"
+    assert surface_kind(0.0) == "floor" and surface_kind(0.75) == "table" and surface_kind(1.3) == "shelf"
 
 
 def test_com_marker_follows_the_whole_body_com_on_the_floor(seed_like):

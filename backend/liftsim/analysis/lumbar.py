@@ -26,7 +26,8 @@ Leva's 35.8 %) is too compact to hold 20 % of its mass 5 cm above the hip. The p
 a point mass.
 
 Net load at L5/S1, Newton–Euler over everything above it (upper trunk part, head, both arms,
-the box as a point mass at the wrist, as in `liftsim.model.newton_euler`):
+the box as a point mass at the wrist plus the model's grip, `model.box_grip_m`, with no rotation,
+as in `liftsim.model.newton_euler`):
     F = Σ m_b (a_b − g),   M_P = Σ [I_b α_b + (r_b − r_P) × m_b (a_b − g)]
 where F is what the body below pushes the body above with, and M_P its moment about +z. The
 reported moment is −M_P, the sign of the hip's generalised torque (extension negative).
@@ -117,6 +118,8 @@ def l5s1_load(q, qd, qdd, model: dict[str, Any], box_mass_kg: float, split: Trun
     hip, a_hip = kin["joint_pos"][:, 2], kin["joint_acc"][:, 2]
     r_P = hip + cut["l5s1_from_hip_m"] * u
     c = cut["upper_com_m"]
+    g = model.get("box_grip_m") or {"x": 0.0, "y": 0.0}  # results made before the grip: box at the wrist
+    grip = np.array([float(g["x"]), float(g["y"])])
     parts = [  # (mass, position, acceleration, inertia, angular acceleration), per sample
         (cut["upper_mass_kg"], hip + c * u, a_hip + c * (al[:, None] * nrm - om ** 2 * u), cut["upper_inertia_kgm2"], al),
         (bodies["head"]["mass"], kin["body_pos"]["head"], kin["body_acc"]["head"], bodies["head"]["inertia"], al),
@@ -124,7 +127,7 @@ def l5s1_load(q, qd, qdd, model: dict[str, Any], box_mass_kg: float, split: Trun
          bodies["upper_arm"]["inertia"], kin["alpha"][:, 3]),
         (bodies["forearm"]["mass"], kin["body_pos"]["forearm"], kin["body_acc"]["forearm"],
          bodies["forearm"]["inertia"], kin["alpha"][:, 4]),
-        (float(box_mass_kg), kin["joint_pos"][:, 5], kin["joint_acc"][:, 5], 0.0, 0.0),
+        (float(box_mass_kg), kin["joint_pos"][:, 5] + grip, kin["joint_acc"][:, 5], 0.0, 0.0),
     ]
     F, M = np.zeros((len(phi), 2)), np.zeros(len(phi))
     for m_b, r_b, a_b, I_b, al_b in parts:

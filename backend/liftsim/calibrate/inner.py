@@ -49,7 +49,7 @@ class Trial:
 def weights_spec(weights: dict[str, float]) -> ObjectiveSpec:
     """Every term's weight exactly as given (no secondary terms added)."""
     w = [float(weights.get(k, 0.0)) for k in TERMS]
-    return ObjectiveSpec("weighted", w[0], w[1], w[2], False, {"kind": "none", "weight": 0.0, "terms": {}}, w[3])
+    return ObjectiveSpec("weighted", w[0], w[1], w[2], False, {"kind": "none", "weight": 0.0, "terms": {}}, *w[3:])
 
 
 def resolved_with(task: dict[str, Any], weights: dict[str, float]):

@@ -94,15 +94,16 @@ def measured_result(m: MeasuredLift, task: dict[str, Any], window: slice = slice
     """A dict shaped like an engine result (contract "Result": task, model, trajectory) for
     the measured motion over `window`, so `liftsim.analysis.analyse` reads it as it reads a
     prediction. The body is the task's subject; torques are inverse dynamics of the measured q
-    with the box at the wrist, as in the prediction, by the Newton–Euler recursion of
+    with the box held at the task's grip, as in the prediction, by the Newton–Euler recursion of
     `model/newton_euler.py` (equal to the engine's Lagrangian form, tests/model/test_evaluate_ne.py)."""
     tk = parse_task(task)
     body = task_body(tk)
     t_all = np.asarray(m.t_s, dtype=float)[window]
     tu, q, qd, qdd = smooth_states(t_all - t_all[0], joint_angles_rad(m)[window], cutoff_Hz)
-    ev = evaluate_ne(q, qd, qdd, body, tk.box.mass)
-    traj = trajectory_block(tu, q, qd, qdd, ev, tk.box.depth, tk.box.height)
-    model = model_block(body, tk.box.mass)
+    grip = (tk.grip.x, tk.grip.y)
+    ev = evaluate_ne(q, qd, qdd, body, tk.box.mass, grip)
+    traj = trajectory_block(tu, q, qd, qdd, ev, tk.box.depth, tk.box.height, grip)
+    model = model_block(body, tk.box.mass, grip)
     return {"task": tk.model_dump(mode="json"), "model": model, "trajectory": traj,
             "solver": {"status": "measured", "note": "inverse dynamics of a measured motion; no solve"},
             "measured": {"name": m.name, "cutoff_Hz": cutoff_Hz, "t0_s": float(t_all[0])}}

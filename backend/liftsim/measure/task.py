@@ -9,6 +9,12 @@ Lift-off and placement come from the box centre's trace (else the wrist's):
 The task's start and end are the measured wrist centre at those samples, in the ankle frame
 (origin: the ankle centre averaged over the lift phase; +x forward, +y up). The subject is a
 `ScaledSubject` (problem/task.py) from stature and mass where both are known, else "seed".
+Where the recording has both the box centre and the wrist, the task's `grip` is their mean
+offset over the lift phase (box − wrist), raised where needed so that the box's outline at
+lift-off does not reach below the floor (a box centre marker that is the box's centre of mass,
+below its geometric centre, would otherwise sink it); without them the default grip is used.
+Where the recorded box path passes through the derived end surface (problem/surfaces.py), the
+task keeps only the floor as an obstacle (`"surfaces": "none"`).
 """
 
 from __future__ import annotations
@@ -20,7 +26,9 @@ import numpy as np
 
 from liftsim.measure.format import JOINTS, MeasuredLift
 from liftsim.measure.motion import ankle_origin, joint_angles_rad
-from liftsim.problem.task import normalise_task
+from liftsim.model.subjects import body_for_subject
+from liftsim.problem.surfaces import path_enters, task_surfaces
+from liftsim.problem.task import normalise_task, parse_task
 
 RISE_M, REST_M, SETTLE_M = 0.01, 0.002, 0.01
 
@@ -75,6 +83,18 @@ def subject_of(m: MeasuredLift) -> Any:
     return "seed"
 
 
+def recorded_grip(m: MeasuredLift, phase: LiftPhase, wrist_start_y: float, floor_y: float) -> dict[str, float] | None:
+    """The box centre relative to the wrist over the lift phase (m), or None without both traces;
+    its y raised where needed so that the box outline at lift-off (wrist at `wrist_start_y`, task
+    frame) stays above the task's floor `floor_y`."""
+    if m.box_com is None or m.points is None or m.box is None or m.box.height_m is None:
+        return None
+    w = slice(phase.i_start, phase.i_end + 1)
+    off = (np.asarray(m.box_com, dtype=float) - _wrist_xy(m))[w].mean(axis=0)
+    off[1] = max(off[1], floor_y + m.box.height_m / 2 - wrist_start_y + 0.001)  # 1 mm clear, after rounding
+    return {"x": round(float(np.clip(off[0], -0.5, 0.5)), 4), "y": round(float(np.clip(off[1], -0.5, 0.5)), 4)}
+
+
 def extract_task(m: MeasuredLift, phase: LiftPhase | None = None, **overrides: Any) -> dict[str, Any]:
     """The LiftSim task (plain JSON, validated) for the measured lift's lift phase."""
     phase = phase or lift_phase(m)
@@ -90,6 +110,16 @@ def extract_task(m: MeasuredLift, phase: LiftPhase | None = None, **overrides: A
         "duration": round(phase.duration_s, 4),
         "subject": subject_of(m),
     }
+    floor_y = -body_for_subject(parse_task({**task, "grip": "wrist"}).subject).ankle_height
+    grip = recorded_grip(m, phase, task["start"]["y"], floor_y)
+    if grip is not None:
+        task["grip"] = grip
+        # a recorded box path that passes through the derived end surface (e.g. a box put down
+        # nearer the body than it was picked up) says the workplace is not as derived: keep the floor only
+        parsed = parse_task(task)
+        box = (np.asarray(m.box_com, dtype=float) - origin)[phase.window]
+        if path_enters(task_surfaces(parsed, -floor_y)["end"], box, parsed.box.depth, parsed.box.height):
+            task["surfaces"] = "none"
     task.update(overrides)
     return normalise_task(task)
 

@@ -13,12 +13,13 @@ from liftsim.model.body import BODIES, JOINTS, POINTS, BodyModel
 ANGLE_CONVENTION = "q flexion-positive, 0 = upright, arms hanging; body angles CCW from +x"
 
 
-def model_block(body: BodyModel, box_mass_kg: float) -> dict[str, Any]:
+def model_block(body: BodyModel, box_mass_kg: float, grip_m=(0.0, 0.0)) -> dict[str, Any]:
     return {
         "gravity": body.gravity,
         "bodies": [{"name": s.name, "mass": s.mass, "inertia": s.inertia, "length": s.length, "com": s.com}
                    for s in body.segments],
         "box_mass": box_mass_kg,
+        "box_grip_m": {"x": float(grip_m[0]), "y": float(grip_m[1])},  # box centre − wrist
         "heel_x": body.heel_x,
         "toe_x": body.toe_x,
         "ankle_height": body.ankle_height,
@@ -38,11 +39,12 @@ def _xy(pts: np.ndarray, i: int) -> list:
     return pts[:, i, :].T.tolist()
 
 
-def trajectory_block(t, q, qd, qdd, ev: dict, box_depth_m: float, box_height_m: float) -> dict[str, Any]:
+def trajectory_block(t, q, qd, qdd, ev: dict, box_depth_m: float, box_height_m: float,
+                     grip_m=(0.0, 0.0)) -> dict[str, Any]:
     """The dense trajectory: (n, 5) q, q̇, q̈ in radians and their evaluation `ev` (keys tau,
     tau_static, points, coms, phi, com, as liftsim.result.evaluate and
-    model.newton_euler.evaluate_ne give them). The box is centred on the wrist."""
-    wr = ev["points"][:, 5, :].T
+    model.newton_euler.evaluate_ne give them). The box centre is the wrist plus `grip_m`."""
+    wr = ev["points"][:, 5, :].T + np.asarray(grip_m, dtype=float)[None, :]
     d2, h2 = box_depth_m / 2, box_height_m / 2
     return {
         "t": np.asarray(t).tolist(),

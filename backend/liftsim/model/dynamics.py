@@ -11,6 +11,14 @@ is τ_box = J_wrist^T m_box (g + a_wrist). The seed used the static weight only;
 part m_box·a_wrist is our documented addition. Including the box in the Lagrangian as a point
 mass gives exactly this term, which is how it is built here.
 
+Grip (not in the seed): a box whose centre sits at r = (r_x, r_y) from the wrist (constant in
+the world frame, as its orientation is) moves with the wrist, so the Lagrangian above is
+unchanged, but the hands must also hold its moment about the wrist, C = r × F with
+F = m_box (g ŷ + a_wrist) the force they apply. That moment acts on the forearm, whose angle is
+φ_fa = A[4]·q + const, so by virtual work it adds τ_grip = A[4]ᵀ C to the joint torques
+(`grip_torques`); the recursive Newton–Euler of model/newton_euler.py, which applies C at the
+wrist, is the independent check.
+
 Forward dynamics: q̈ = mass_matrix_box(q, p, m_box)^{-1} (τ − bias(q, q̇, p, m_box));
 `mass_matrix(q, p)` is the body alone (m_box = 0).
 """
@@ -101,3 +109,10 @@ gravity_torques = ca.Function("gravity_torques", [_q, _p, _mb], [_grav], ["q", "
 potential_energy = ca.Function("potential_energy", [_q, _p, _mb], [_Vt], ["q", "p", "m_box"], ["V"])
 kinetic_energy = ca.Function("kinetic_energy", [_q, _qd, _p, _mb], [_K], ["q", "qd", "p", "m_box"], ["K"])
 wrist_jacobian = ca.Function("wrist_jacobian", [_q, _p], [_Jwr], ["q", "p"], ["J"])
+
+_grip = ca.SX.sym("grip", 2)
+_a_wrist = _Jwr @ _qdd + ca.jacobian(_Jwr @ _qd, _q) @ _qd
+_F_hands = _mb * (_a_wrist + ca.vertcat(0, gravity_param(_p)))
+_C_grip = _grip[0] * _F_hands[1] - _grip[1] * _F_hands[0]
+grip_torques = ca.Function("grip_torques", [_q, _qd, _qdd, _p, _mb, _grip], [ca.DM(A[4]) * _C_grip],
+                           ["q", "qd", "qdd", "p", "m_box", "grip"], ["tau_grip"])

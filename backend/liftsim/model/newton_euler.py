@@ -11,9 +11,10 @@ only the shared geometry of docs/contract.md, Conventions (ankle at the origin, 
 Outward recursion (planar rigid links, u = (cos φ, sin φ), n = (−sin φ, cos φ)):
     ω_i = dφ_i/dt,  α_i = d²φ_i/dt²
     a(point at s along link i) = a(proximal joint) + s (α_i n_i − ω_i² u_i)
-Inward recursion, from the box to the ankle. The box is a point mass at the wrist with a
-constant orientation (no angular momentum), so the hands push on it with
+Inward recursion, from the box to the ankle. The box is a point mass at r = grip from the wrist
+with a constant orientation (no angular momentum), so the hands push on it with
     F_box = m_box (a_wrist − g_vec) = m_box (g ŷ + a_wrist)          (seed eq. (12) + inertia)
+and hold its moment about the wrist, M_box = r × F_box (zero for the seed's box at the wrist).
 and for each rigid group G_i carried by joint i (link i plus the head, for the trunk):
     F_i = Σ_{b∈G_i} m_b (a_b − g_vec) + F_{i+1}
     M_i = Σ_{b∈G_i} [I_b α_b + (r_b − r_i) × m_b (a_b − g_vec)] + M_{i+1} + (r_{i+1} − r_i) × F_{i+1}
@@ -117,15 +118,17 @@ def link_kinematics(q, qd, qdd, body: BodyModel | np.ndarray) -> dict:
     return out
 
 
-def inverse_dynamics_ne(q, qd, qdd, body: BodyModel | np.ndarray, m_box: float) -> np.ndarray:
-    """Generalised joint torques τ (5, N·m, flexion-positive) by recursive Newton–Euler."""
+def inverse_dynamics_ne(q, qd, qdd, body: BodyModel | np.ndarray, m_box: float, grip=(0.0, 0.0)) -> np.ndarray:
+    """Generalised joint torques τ (5, N·m, flexion-positive) by recursive Newton–Euler, the box's
+    centre at `grip` (m, x forward, y up) from the wrist."""
     segs, g = _segments(body)
     kin = link_kinematics(q, qd, qdd, body)
     jp, ja, bp, ba, al = kin["joint_pos"], kin["joint_acc"], kin["body_pos"], kin["body_acc"], kin["alpha"]
     g_vec = np.array([0.0, -g])
-    # force the forearm applies to the box at the wrist, and no moment (constant orientation)
+    # force the forearm applies to the box at the wrist, and the moment that keeps the box's
+    # orientation constant (zero about the box's own centre, so r × F about the wrist)
     F_next = float(m_box) * (ja[5] - g_vec)
-    M_next = 0.0
+    M_next = _cross(np.asarray(grip, dtype=float), F_next)
     moments = np.zeros(5)
     for i in reversed(range(5)):
         group = ("trunk", "head") if LINKS[i] == "trunk" else (LINKS[i],)
@@ -161,7 +164,8 @@ def mechanical_energy(q, qd, body: BodyModel | np.ndarray, m_box: float) -> tupl
     return float(K), float(V)
 
 
-def evaluate_ne(q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, body: BodyModel | np.ndarray, m_box: float) -> dict:
+def evaluate_ne(q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, body: BodyModel | np.ndarray, m_box: float,
+                grip=(0.0, 0.0)) -> dict:
     """Numpy batch evaluation on (n, 5) arrays with the same keys and shapes as
     `liftsim.result.evaluate` (tau, tau_static, points (2, 6, n), coms (2, 6, n), phi (n, 6) in
     BODIES order, com (n, 2)), computed by this module's Newton–Euler recursion: no CasADi, so
@@ -172,8 +176,8 @@ def evaluate_ne(q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, body: BodyModel 
     tau, tau_s = np.zeros((n, 5)), np.zeros((n, 5))
     zero = np.zeros(5)
     for k in range(n):
-        tau[k] = inverse_dynamics_ne(q[k], qd[k], qdd[k], body, m_box)
-        tau_s[k] = inverse_dynamics_ne(q[k], zero, zero, body, m_box)
+        tau[k] = inverse_dynamics_ne(q[k], qd[k], qdd[k], body, m_box, grip)
+        tau_s[k] = inverse_dynamics_ne(q[k], zero, zero, body, m_box, grip)
     kin = link_kinematics(q, qd, qdd, body)
     pts = np.transpose(kin["joint_pos"], (2, 1, 0))
     coms = np.transpose(np.stack([kin["body_pos"][b] for b in BODIES], axis=1), (2, 1, 0))

@@ -13,11 +13,14 @@ import numpy as np
 from liftsim.model import kinematics as kin
 from liftsim.model.kinematics import seg_param
 from liftsim.model.body import JOINTS, N_BODY_PARAMS, BodyModel, body_param_vector, ranges_rad, torque_limits
-from liftsim.model.dynamics import inverse_dynamics
+from liftsim.model.dynamics import grip_torques, inverse_dynamics
+from liftsim.problem.surfaces import task_surfaces
 from liftsim.problem.technique import technique_params, technique_residual
 
+N_TERMS = 7  # objective weights (problem/objectives.py TERMS)
+
 _LAYOUT = (("start", 2), ("end", 2), ("duration", 1), ("box", 3), ("tau_scale", 5),
-           ("weights", 4), ("technique", 3), ("body", N_BODY_PARAMS))
+           ("weights", N_TERMS), ("technique", 3), ("grip", 2), ("surfaces", 6), ("rom", 10), ("body", N_BODY_PARAMS))
 PARAM_INDEX: dict[str, slice] = {}
 _k = 0
 for _name, _n in _LAYOUT:
@@ -28,7 +31,16 @@ N_PARAMS = _k
 # Body segments checked against the box (seed eqs. (20)–(22) use the "body line"): the whole
 # shank, thigh, trunk and head axes. Arms are excluded: the hands hold the box by its sides.
 COLLISION_SEGMENTS: tuple[str, ...] = ("shank", "thigh", "trunk", "head")
+# Everything kept out of the start and end surfaces (problem/surfaces.py): the box and every
+# body segment (the arms too: over a surface they pass above it, beside the box).
+SURFACE_ITEMS: tuple[str, ...] = ("box", "shank", "thigh", "trunk", "head", "upper_arm", "forearm")
+# One clearance row per name, feasible when ≥ 0: the box against each body segment, then each
+# item against each surface.
+CLEARANCES: tuple[str, ...] = COLLISION_SEGMENTS + tuple(f"{item} above the {end} surface"
+                                                         for end in ("start", "end") for item in SURFACE_ITEMS)
+N_CLEARANCES = len(CLEARANCES)
 COLLISION_SMOOTHING_M = 0.003  # log-sum-exp temperature of the outer smooth max, m
+SURFACE_SMOOTHING_M = 0.001  # the same for the surfaces, where the box rests in contact
 ABS_SMOOTHING = 1e-3  # smooth |v| = sqrt(v² + ε²)
 
 
@@ -46,6 +58,10 @@ def task_param_vector(task, body: BodyModel, weights: tuple[float, ...]) -> np.n
     w[: len(weights)] = weights
     P[PARAM_INDEX["weights"]] = w
     P[PARAM_INDEX["technique"]] = technique_params(getattr(task, "technique", "free"))
+    P[PARAM_INDEX["grip"]] = (task.grip.x, task.grip.y)
+    P[PARAM_INDEX["rom"]] = np.concatenate(ranges_rad(body))  # lower bounds, then upper (rad)
+    surf = task_surfaces(task, body.ankle_height)
+    P[PARAM_INDEX["surfaces"]] = surf["start"].region() + surf["end"].region()
     P[PARAM_INDEX["body"]] = body_param_vector(body)
     return P
 
@@ -54,11 +70,17 @@ def param(P, name: str):
     return P[PARAM_INDEX[name]]
 
 
+def joint_torques(q, qd, qdd, P):
+    """τ_invd of seed eq. (19) with the box held at the task's grip: the chain's inverse dynamics
+    (box mass at the wrist) plus the load moment of a box whose centre is off the wrist
+    (model/dynamics.py grip_torques)."""
+    body, m_box = param(P, "body"), param(P, "box")[0]
+    return inverse_dynamics(q, qd, qdd, body, m_box) + grip_torques(q, qd, qdd, body, m_box, param(P, "grip"))
+
+
 def id_residual(q, qd, qdd, tau, P):
     """seed eq. (19): τ − τ_invd = 0, scaled by the torque scale for conditioning."""
-    m_box = param(P, "box")[0]
-    tau_id = inverse_dynamics(q, qd, qdd, param(P, "body"), m_box)
-    return (tau - tau_id) / param(P, "tau_scale")
+    return (tau - joint_torques(q, qd, qdd, P)) / param(P, "tau_scale")
 
 
 def wrist_residual(q, P, which: str):
@@ -69,6 +91,17 @@ def wrist_residual(q, P, which: str):
 def wrist_height(q, P):
     """seed eq. (15)."""
     return kin.wrist(q, param(P, "body"))[1]
+
+
+def elevating(q_prev, q_next, P):
+    """seed eq. (17), relaxed where the box is above its destination: y(t_j) ≥ min(y(t_{j−1}),
+    y_end), so the box may come down onto the end surface from above (problem/surfaces.py)
+    instead of only sliding onto it at its final height. ≥ 0 when it holds; the min is the
+    smooth (a + b)/2 − |a − b|/2 with an over-estimating |·|, so the row is conservative by at
+    most ABS_SMOOTHING / 2."""
+    a, b = wrist_height(q_prev, P), param(P, "end")[1]
+    lower = (a + b) / 2 - ca.sqrt((a - b) ** 2 + ABS_SMOOTHING**2) / 2
+    return wrist_height(q_next, P) - lower
 
 
 def _lse(values, s):
@@ -107,50 +140,105 @@ def _separations(a, b, phi, w, depth, height, absf):
             y_min - y_top, y_bot - y_max, centre - half, -centre - half]
 
 
-def collision_margins(q, P, smoothing: float = COLLISION_SMOOTHING_M):
-    """Box ↔ body clearance, one entry per COLLISION_SEGMENTS, feasible when ≥ 0.
+def _surface_separations(x_max, y_min, y_max, region):
+    """Separating-axis distances of an item (x extent ending at x_max, y from y_min to y_max)
+    from a surface region {x ≥ edge, bottom ≤ y ≤ top} (problem/surfaces.py): ≥ 0 on some axis
+    means outside. The region extends away from the worker, so its far side separates nothing."""
+    edge, top, bottom = region[0], region[1], region[2]
+    return [edge - x_max, y_min - top, bottom - y_max]
 
-    A segment misses the box rectangle (COM at the wrist, near face at x_wrist − depth/2) iff
-    some separating axis exists (separating-axis theorem for two convex sets): the segment is
-    wholly behind the near face, wholly above the top, wholly below the bottom, or the box lies
-    wholly on one side of the segment's line. The first is the seed's criterion (eqs. (20)–(22):
-    penetration d = X_body − X_edge, d_x = max d must be ≤ 0), the others admit the body
-    passing above or below the box, as the seed's finite box line does. The outer max is a
-    log-sum-exp minus s·ln 5 (≤ the true max) and the inner |·| are over-estimating smooth
-    absolute values, so the smooth margin never exceeds the exact one (never optimistic).
-    """
+
+def _item_extents(pts, phis, head_len, box_centre, depth, height, absf):
+    """(x_max, y_min, y_max) of every SURFACE_ITEMS entry: the box outline and the segment axes."""
+    out = [(box_centre[0] + depth / 2, box_centre[1] - height / 2, box_centre[1] + height / 2)]
+    segs = _segment_ends(pts, phis, head_len)
+    arms = {"upper_arm": (pts[:, 3], pts[:, 4]), "forearm": (pts[:, 4], pts[:, 5])}
+    for name in SURFACE_ITEMS[1:]:
+        a, b = arms[name] if name in arms else segs[name][:2]
+        out.append(((a[0] + b[0]) / 2 + absf(a[0] - b[0]) / 2, (a[1] + b[1]) / 2 - absf(a[1] - b[1]) / 2,
+                    (a[1] + b[1]) / 2 + absf(a[1] - b[1]) / 2))
+    return out
+
+
+def box_centre(q, P):
+    """The box centre: the wrist plus the task's grip (box at constant orientation)."""
+    return kin.wrist(q, param(P, "body")) + param(P, "grip")
+
+
+def collision_margins(q, P, smoothing: float = COLLISION_SMOOTHING_M):
+    """Clearances, one entry per CLEARANCES name, feasible when ≥ 0.
+
+    Box ↔ body (the first COLLISION_SEGMENTS entries): a segment misses the box rectangle (its
+    centre at the wrist plus the grip) iff some separating axis exists (separating-axis theorem
+    for two convex sets): the segment is wholly behind the near face, wholly above the top,
+    wholly below the bottom, or the box lies wholly on one side of the segment's line. The first
+    is the seed's criterion (eqs. (20)–(22): penetration d = X_body − X_edge, d_x = max d must be
+    ≤ 0), the others admit the body passing above or below the box, as the seed's finite box line
+    does. The outer max is a log-sum-exp minus s·ln 5 (≤ the true max) and the inner |·| are
+    over-estimating smooth absolute values, so the smooth margin never exceeds the exact one.
+
+    Surfaces (problem/surfaces.py; not in the seed): the box and each segment against the start
+    and the end surface, the log-sum-exp of three axes shifted down by s·ln 3, so never
+    optimistic either, with a temperature of SURFACE_SMOOTHING_M. The box rests on a surface at
+    t = 0 and t = T with an exact clearance of 0, which the shifted margin puts at most
+    s·ln 3 (1.1 mm) below zero: `clearance_lower_bounds` allows that much at the first and last
+    time point only."""
     body = param(P, "body")
     depth, height = param(P, "box")[1], param(P, "box")[2]
     pts = kin.joint_positions(q, body)
     phis = kin.segment_angles(q)
-    w = pts[:, 5]
+    w = pts[:, 5] + param(P, "grip")
     s = smoothing
     sabs = lambda v: ca.sqrt(v**2 + ABS_SMOOTHING**2)  # noqa: E731  (≥ |v|, by ≤ ABS_SMOOTHING)
+    head_len = seg_param(body, "head", "length")
     out = []
-    for name, (a, b, phi) in _segment_ends(pts, phis, seg_param(body, "head", "length")).items():
+    for name, (a, b, phi) in _segment_ends(pts, phis, head_len).items():
         out.append(_lse(_separations(a, b, phi, w, depth, height, sabs), s) - s * np.log(5.0))
+    surf = param(P, "surfaces")
+    items = _item_extents(pts, phis, head_len, w, depth, height, sabs)
+    for k in range(2):
+        out += [_lse(_surface_separations(*ext, surf[3 * k: 3 * k + 3]), SURFACE_SMOOTHING_M)
+                - SURFACE_SMOOTHING_M * np.log(3.0) for ext in items]
     return ca.vertcat(*out)
 
 
-def collision_margins_exact(q: np.ndarray, p_body: np.ndarray, depth: float, height: float) -> np.ndarray:
+CONTACT_TOL_M = SURFACE_SMOOTHING_M * np.log(3.0)  # resting contact, smooth margin (see above)
+
+
+def clearance_lower_bounds(n_times: int) -> np.ndarray:
+    """Lower bounds of the clearance rows at n_times time points from t = 0 to t = T: 0, except
+    the surface rows at the first and last point, where the box rests (−CONTACT_TOL_M)."""
+    lb = np.zeros((n_times, N_CLEARANCES))
+    lb[[0, -1], len(COLLISION_SEGMENTS):] = -CONTACT_TOL_M
+    return lb.ravel()
+
+
+def collision_margins_exact(q: np.ndarray, P: np.ndarray) -> np.ndarray:
     """Exact (non-smooth) numpy version for independent re-evaluation (≥ 0: no penetration)."""
+    p_body = np.asarray(P)[PARAM_INDEX["body"]]
     pts = np.asarray(kin.joint_positions(q, p_body))
     phis = np.asarray(kin.segment_angles(q)).ravel()
-    return collision_margins_exact_batch(pts[:, :, None], phis[None, :], p_body, depth, height)[0]
+    return collision_margins_exact_batch(pts[:, :, None], phis[None, :], P)[0]
 
 
-def collision_margins_exact_batch(points: np.ndarray, phis: np.ndarray, p_body: np.ndarray,
-                                  depth: float, height: float) -> np.ndarray:
-    """(n, 4) exact margins (COLLISION_SEGMENTS columns) at n samples, vectorised: `points`
-    (2, 6, n) joint positions, `phis` (n, 6) body angles (rad), as `result.evaluate` gives them.
-    The same separating-axis distances as the NLP's margin with plain |·| and max: ≥ 0 means
-    separated (a lower bound on the Euclidean distance), < 0 is minus the overlap along the
-    best tested axis (the penetration depth unless the far face would separate better)."""
+def collision_margins_exact_batch(points: np.ndarray, phis: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """(n, N_CLEARANCES) exact clearances (CLEARANCES columns) at n samples, vectorised:
+    `points` (2, 6, n) joint positions, `phis` (n, 6) body angles (rad), as `result.evaluate`
+    gives them, and the task's parameter vector P (box, grip, surfaces, body). The same
+    separating-axis distances as the NLP's margin with plain |·| and max: ≥ 0 means separated
+    (a lower bound on the Euclidean distance), < 0 is minus the overlap along the best tested
+    axis (the penetration depth unless the far face would separate better)."""
+    P = np.asarray(P, dtype=float).ravel()
     points, phis = np.asarray(points, dtype=float), np.asarray(phis, dtype=float).T
-    w = points[:, 5]
-    head_len = float(seg_param(np.asarray(p_body, dtype=float), "head", "length"))
+    _, depth, height = P[PARAM_INDEX["box"]]
+    w = points[:, 5] + P[PARAM_INDEX["grip"]][:, None]
+    head_len = float(seg_param(P[PARAM_INDEX["body"]], "head", "length"))
     out = [np.max(_separations(a, b, phi, w, depth, height, np.abs), axis=0)
            for a, b, phi in _segment_ends(points, phis, head_len).values()]
+    surf = P[PARAM_INDEX["surfaces"]]
+    items = _item_extents(points, phis, head_len, w, depth, height, np.abs)
+    for k in range(2):
+        out += [np.max(_surface_separations(*ext, surf[3 * k: 3 * k + 3]), axis=0) for ext in items]
     return np.stack(out, axis=1)
 
 
@@ -161,7 +249,7 @@ def technique_row(q, P):
 
 def box_bottom(q, P):
     """Box bottom height (must stay above the floor, y = −ankle_height)."""
-    return kin.wrist(q, param(P, "body"))[1] - param(P, "box")[2] / 2
+    return box_centre(q, P)[1] - param(P, "box")[2] / 2
 
 
 def tma(q, P):
@@ -179,6 +267,7 @@ def torque_bounds(body: BodyModel) -> tuple[np.ndarray, np.ndarray]:
     return torque_limits(body)
 
 
-__all__ = ["JOINTS", "PARAM_INDEX", "N_PARAMS", "COLLISION_SEGMENTS", "box_bottom", "task_param_vector", "param",
+__all__ = ["JOINTS", "PARAM_INDEX", "N_PARAMS", "COLLISION_SEGMENTS", "CLEARANCES", "N_CLEARANCES", "box_bottom",
+           "box_centre", "joint_torques", "task_param_vector", "param",
            "id_residual", "technique_row", "wrist_residual", "wrist_height", "collision_margins",
            "collision_margins_exact", "collision_margins_exact_batch", "tma", "rom_bounds", "torque_bounds"]

@@ -5,11 +5,25 @@ Every objective is a weighted sum of normalised running costs, evaluated per tim
     effort term       Σ_i (τ_i / s_i)²            dynamic effort, Iowa predictive dynamics
                                                    (Xiang et al. 2010, Int J Numer Meth Eng 83:1)
     acceleration term Σ_i (q̈_i T²)²              smoothness regulariser (dimensionless)
-    posture term      Σ_i q_i²                    deviation from the neutral posture (q = 0:
-                                                   upright, arms hanging; rad²), the "joint
-                                                   displacement" discomfort term of Marler,
-                                                   Rahmatalla, Shanahan & Abdel-Malek 2005
-                                                   (SAE 2005-01-2680) with equal joint weights
+    posture term      Σ_i (q_i / r_i)²            deviation from the neutral posture (q = 0:
+                                                   upright, arms hanging), each joint's angle
+                                                   over its range of motion r_i = q_U − q_L: the
+                                                   normalised "joint displacement" of the
+                                                   discomfort function of Marler, Rahmatalla,
+                                                   Shanahan & Abdel-Malek 2005 (SAE 2005-01-2680)
+                                                   with equal joint weights
+    low-back term     (τ_hip / (s_hip · 234/380))²  the hip torque against the lumbar spine's
+                                                   extension strength, which carries the same
+                                                   moment (Robert et al. 2013, Table 1)
+    placement term    s · Σ_i (q_i / r_i)²        the posture term with a weight that rises with
+                                                   normalised time s = t/T, from 0 at lift-off to
+                                                   1 at placement: a phase-dependent weight, as
+                                                   inverse-optimal-control studies of reaching
+                                                   and lifting fit (docs/engine.md, "Objective")
+    limit term        Σ_i (2 (q_i − c_i) / r_i)¹⁰  near the range limits (c_i the middle of the
+                                                   range): ≈ 0 over the middle of a range, 1 at a
+                                                   limit; the penalty the same discomfort
+                                                   function adds where a joint nears its limit
 with s_i = max(|τ_lb,i|, |τ_ub,i|) the torque-limit magnitude. The weights are NLP parameters
 (P["weights"], in the order of TERMS), so ankle_torque, dynamic_effort, weighted combinations
 and the calibrated preset (liftsim.calibrate) share one compiled solver; only
@@ -31,11 +45,22 @@ from pathlib import Path
 
 from liftsim.problem.constraints import param
 
-TERMS = ("ankle_torque", "dynamic_effort", "joint_acceleration", "neutral_posture")
+TERMS = ("ankle_torque", "dynamic_effort", "joint_acceleration", "neutral_posture", "joint_limits",
+         "placement_posture", "low_back")
+# The model's hip carries the moment of the hip and of the lumbar spine in series; the lumbar
+# spine's extension strength, 234 N·m against the hips' 2 × 190 (Robert, Causse & Monnier 2013,
+# J Biomech 46:2220, Table 1), is the weaker link (model/body.py strength_scaled_limits scales both)
+LUMBAR_OVER_HIP_EXTENSION = 234.0 / 380.0
 CALIBRATED_PRESET = Path(__file__).resolve().parent.parent / "calibrate" / "calibrated.json"
 
 SECONDARY_EFFORT_WEIGHT = 0.1
 SECONDARY_ACCEL_WEIGHT = 1e-4
+# "human_lift", the default preset's objective (docs/engine.md, "Objective"): dynamic effort,
+# the neutral posture with a weight rising from lift-off to placement, a small joint-limit
+# penalty and the smoothness regulariser. Chosen on the posture checks of two workplace lifts
+# and the Millard stoops (bench/study_objective.py), not fitted to the data that judges it.
+HUMAN_LIFT_WEIGHTS = {"dynamic_effort": 1.0, "placement_posture": 2.0, "joint_limits": 0.3,
+                      "joint_acceleration": SECONDARY_ACCEL_WEIGHT}
 
 
 @dataclass(frozen=True)
@@ -47,6 +72,9 @@ class ObjectiveSpec:
     tma_constraint: bool
     secondary_term: dict  # the regularising terms added to what the user asked for
     w_posture: float = 0.0
+    w_limits: float = 0.0
+    w_placement: float = 0.0
+    w_low_back: float = 0.0
 
     @property
     def family(self) -> str:
@@ -54,15 +82,17 @@ class ObjectiveSpec:
         return "tma_constraint" if self.tma_constraint else "weighted"
 
     @property
-    def weights(self) -> tuple[float, float, float, float]:
+    def weights(self) -> tuple[float, ...]:
         """P["weights"], in the order of TERMS."""
-        return (self.w_ankle, self.w_effort, self.w_accel, self.w_posture)
+        return (self.w_ankle, self.w_effort, self.w_accel, self.w_posture, self.w_limits, self.w_placement,
+                self.w_low_back)
 
     def reported_weights(self) -> dict[str, float]:
-        """`solver.objective_weights`: the neutral-posture weight only where it is used."""
+        """`solver.objective_weights`: the posture and limit weights only where they are used."""
         out = dict(zip(TERMS[:3], self.weights[:3]))
-        if self.w_posture:
-            out["neutral_posture"] = self.w_posture
+        for k, w in zip(TERMS[3:], self.weights[3:]):
+            if w:
+                out[k] = w
         return out
 
 
@@ -87,18 +117,24 @@ def objective_spec(objective) -> ObjectiveSpec:
         return ObjectiveSpec("ankle_torque", 1.0, w, wa, False, _secondary(w))
     if objective == "dynamic_effort":
         return ObjectiveSpec("dynamic_effort", 0.0, 1.0, wa, False, _secondary(0.0))
+    if objective == "human_lift":
+        w = HUMAN_LIFT_WEIGHTS
+        return ObjectiveSpec("human_lift", 0.0, w["dynamic_effort"], w["joint_acceleration"], False,
+                             {"kind": "none", "weight": 0.0, "terms": {}},
+                             *(float(w.get(k, 0.0)) for k in TERMS[3:]))
     if objective == "tma_constraint":
         return ObjectiveSpec("tma_constraint", 0.0, 1.0, wa, True, _secondary(0.0))
     if objective == "calibrated":  # every weight fitted, none added
         w = calibrated_preset()["weights"]
         return ObjectiveSpec("calibrated", *(float(w.get(k, 0.0)) for k in TERMS[:3]), False,
-                             {"kind": "none", "weight": 0.0, "terms": {}}, float(w.get("neutral_posture", 0.0)))
+                             {"kind": "none", "weight": 0.0, "terms": {}},
+                             *(float(w.get(k, 0.0)) for k in TERMS[3:]))
     weights = objective.get("weights") if isinstance(objective, dict) else getattr(objective, "weights", None)
     if weights is None:
         raise ValueError(f"objective: unknown objective {objective!r}")
     w_a = float(weights.get("ankle_torque", 0.0))
     w_e = float(weights.get("dynamic_effort", 0.0))
-    w_p = float(weights.get("neutral_posture", 0.0))
+    w_rest = [float(weights.get(k, 0.0)) for k in TERMS[3:]]
     added = 0.0
     if w_e == 0.0:  # same regularisation as the pure ankle objective, reported
         added = w_e = SECONDARY_EFFORT_WEIGHT * w_a
@@ -107,7 +143,7 @@ def objective_spec(objective) -> ObjectiveSpec:
         wa = float(weights["joint_acceleration"])
         secondary = ({"kind": "dynamic_effort", "weight": added, "terms": {"dynamic_effort": added}} if added
                      else {"kind": "none", "weight": 0.0, "terms": {}})
-    return ObjectiveSpec("weighted", w_a, w_e, wa, False, secondary, w_p)
+    return ObjectiveSpec("weighted", w_a, w_e, wa, False, secondary, *w_rest)
 
 
 def ankle_term(tau, P):
@@ -119,18 +155,38 @@ def effort_term(tau, P):
     return sum((tau[i] / s[i]) ** 2 for i in range(5))
 
 
+def low_back_term(tau, P):
+    return (tau[2] / (param(P, "tau_scale")[2] * LUMBAR_OVER_HIP_EXTENSION)) ** 2
+
+
 def acceleration_term(qdd, P):
     T2 = param(P, "duration") ** 2
     return sum((qdd[i] * T2) ** 2 for i in range(5))
 
 
-def posture_term(q):
-    return sum(q[i] ** 2 for i in range(5))
+def _ranges(P):
+    rom = param(P, "rom")
+    return rom[:5], rom[5:]
 
 
-def running_cost(tau, qdd, P, q=None):
-    """Weighted running cost at one time point (weights from P, in the order of TERMS); the
-    posture term needs q (without it that term is left out)."""
+def posture_term(q, P):
+    lo, hi = _ranges(P)
+    return sum((q[i] / (hi[i] - lo[i])) ** 2 for i in range(5))
+
+
+def limit_term(q, P):
+    lo, hi = _ranges(P)
+    return sum((2 * (q[i] - (hi[i] + lo[i]) / 2) / (hi[i] - lo[i])) ** 10 for i in range(5))
+
+
+def running_cost(tau, qdd, P, q=None, s=0.0):
+    """Weighted running cost at one time point of normalised time s = t/T (weights from P, in
+    the order of TERMS); the posture, limit and placement terms need q (without it they are
+    left out)."""
     w = param(P, "weights")
     cost = w[0] * ankle_term(tau, P) + w[1] * effort_term(tau, P) + w[2] * acceleration_term(qdd, P)
-    return cost if q is None else cost + w[3] * posture_term(q)
+    cost = cost + w[6] * low_back_term(tau, P)
+    if q is None:
+        return cost
+    posture = posture_term(q, P)
+    return cost + w[3] * posture + w[4] * limit_term(q, P) + w[5] * s * posture

@@ -2,7 +2,9 @@
 
 Conservative by construction (it never refuses a feasible task): a target is refused only if
 it lies farther from the ankle than the fully stretched chain (shank + thigh + trunk + upper
-arm + forearm), or if the box held there would sit below the floor (y = −ankle_height).
+arm + forearm), or if the box held there (at the task's grip) would sit below the floor
+(y = −ankle_height). It also refuses a task whose box at one end would sit inside the other
+end's surface (problem/surfaces.py: a box that cannot fit beneath the shelf it is lifted onto).
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ import math
 
 from liftsim.model.body import BodyModel
 from liftsim.problem.errors import TaskUnreachable
+from liftsim.problem.surfaces import surface_conflict
 from liftsim.problem.task import Task, parse_task, task_body
 
 CHAIN = ("shank", "thigh", "trunk", "upper_arm", "forearm")
@@ -35,10 +38,13 @@ def check_reach(task: Task | dict, body: BodyModel | None = None) -> None:
                 f"{field} wrist target ({pt.x:.3f}, {pt.y:.3f}) m is {dist:.3f} m from the ankle, "
                 f"beyond the arm chain's reach of {reach:.3f} m",
             )
-        bottom = pt.y - task.box.height / 2
+        bottom = pt.y + task.grip.y - task.box.height / 2
         if bottom < floor_y - 1e-9:
             raise TaskUnreachable(
                 field,
                 f"{field} wrist target ({pt.x:.3f}, {pt.y:.3f}) m puts the box bottom at y = "
                 f"{bottom:.3f} m, below the floor at y = {floor_y:.3f} m",
             )
+    conflict = surface_conflict(task, body.ankle_height)
+    if conflict is not None:
+        raise TaskUnreachable(*conflict)

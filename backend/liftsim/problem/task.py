@@ -35,6 +35,24 @@ class Point(_Strict):
     y: Annotated[float, Field(ge=-3, le=3, allow_inf_nan=False, description="m, ankle frame, +y up")]
 
 
+class Grip(_Strict):
+    """Where the box sits relative to the hands: its centre relative to the wrist (m)."""
+
+    x: Annotated[float, Field(ge=-0.5, le=0.5, allow_inf_nan=False, description="m, box centre ahead of the wrist")]
+    y: Annotated[float, Field(ge=-0.5, le=0.5, allow_inf_nan=False, description="m, box centre above the wrist")]
+
+
+# Named grips (docs/engine.md, "Grip"). "sides", the default: the hands on the box's lateral
+# faces at the height of its centre of mass, as in the model of Millard, Sreenivasa & Mombaur
+# 2017 (hands attached at the box-frame points (0, ±0.125, 0)), with the box centre 3 cm ahead
+# of the wrist, as the box and wrist markers of their three recorded lifts give at lift-off and
+# placement (2.2-3.1 cm; bench/data/millard2017). Those wrists sat 21-25 cm above the box's
+# centre of mass; a recording's own grip is read from its box markers (measure/task.py).
+# "wrist": the seed's box, centred on the wrist.
+GRIPS: dict[str, dict[str, float]] = {"sides": {"x": 0.03, "y": 0.0}, "wrist": {"x": 0.0, "y": 0.0}}
+GripName = Literal["sides", "wrist"]
+
+
 class SegmentSpec(_Strict):
     length: Positive
     mass: Positive
@@ -72,7 +90,7 @@ class ExplicitSubject(_Strict):
 
 Subject = Union[Literal["seed"], ScaledSubject, ExplicitSubject]
 
-ObjectiveName = Literal["ankle_torque", "dynamic_effort", "tma_constraint", "calibrated"]
+ObjectiveName = Literal["human_lift", "ankle_torque", "dynamic_effort", "tma_constraint", "calibrated"]
 
 
 class WeightedObjective(_Strict):
@@ -82,7 +100,8 @@ class WeightedObjective(_Strict):
 
     # Only the ratio of the weights changes the optimum; above 1e3 the objective's gradient
     # dwarfs the constraints' in Ipopt's scaled tolerances (docs/api.md, "Task bounds").
-    weights: dict[Literal["ankle_torque", "dynamic_effort", "joint_acceleration", "neutral_posture"],
+    weights: dict[Literal["ankle_torque", "dynamic_effort", "joint_acceleration", "neutral_posture", "joint_limits",
+                          "placement_posture", "low_back"],
                   Annotated[float, Field(ge=0, le=1e3, allow_inf_nan=False)]]
 
     @field_validator("weights")
@@ -136,9 +155,10 @@ RangeSetName = Literal["lifting", "aaos"]
 # time sequences only.
 DEFAULT_SUBJECT: dict[str, Any] = {"stature_m": 1.70, "mass_kg": 65.0, "table": "de_leva_1996"}
 PRESETS: dict[str, dict[str, Any]] = {
-    "default": {"subject": DEFAULT_SUBJECT, "ranges": "lifting", "objective": "ankle_torque",
-                "limit_checks": "adaptive"},
-    "seed": {"subject": "seed", "ranges": "aaos", "objective": "ankle_torque", "limit_checks": "nodes"},
+    "default": {"subject": DEFAULT_SUBJECT, "ranges": "lifting", "objective": "human_lift",
+                "limit_checks": "adaptive", "grip": "sides"},
+    "seed": {"subject": "seed", "ranges": "aaos", "objective": "ankle_torque", "limit_checks": "nodes",
+             "grip": "wrist"},
 }
 
 
@@ -159,11 +179,25 @@ class Task(_Strict):
     ranges: RangeSetName = Field("lifting", description=(
         'Ranges of motion: "lifting" (weight-bearing lifts: ankle dorsiflexion 40°, knee 0-150°, '
         'trunk-thigh 150°) or "aaos" (passive goniometric normal values, as the seed preset).'))
-    objective: Union[ObjectiveName, WeightedObjective] = "ankle_torque"
+    objective: Union[ObjectiveName, WeightedObjective] = Field("human_lift", description=(
+        'The objective: "human_lift" (default preset: dynamic effort, the neutral posture '
+        'weighted more towards placement, a joint-limit penalty; docs/engine.md, "Objective"), '
+        '"ankle_torque" (seed eq. 14; the seed preset), "dynamic_effort", "tma_constraint", '
+        '"calibrated", or {"weights": {...}}.'))
     technique: Literal["free", "squat", "stoop"] = Field("free", description=(
         'Lifting technique at lift-off (t = 0), by the Stoop-Squat-Index (Schmid 2022, Arch '
         'Physiother 12:8; 0 full squat, 100 full stoop): "free" (the objective decides), '
         '"squat" (index at most 30) or "stoop" (index at least 90). docs/engine.md, "Technique".'))
+    grip: Union[Grip, GripName] = Field(default_factory=lambda: Grip(**GRIPS["sides"]), description=(
+        'The box centre relative to the wrist, m (x forward, y up), or a named grip: "sides" '
+        '(default: hands on the lateral faces at the box centre\'s height, the centre 3 cm ahead '
+        'of the wrist) or "wrist" (the seed\'s box, centred on the wrist; the seed preset). The '
+        'box\'s mass, its outline and its load moment at the wrist follow the grip; NIOSH H and V '
+        'stay at the hands.'))
+    surfaces: Literal["derived", "none"] = Field("derived", description=(
+        'The start and end surfaces as obstacles: "derived" (default: the surface each box rests '
+        'on, from the box\'s outline at t = 0 and t = T; neither box nor body may pass into it) '
+        'or "none" (only the floor). docs/engine.md, "Surfaces".'))
     transcription: Transcription = Field(default_factory=PaperTranscription)
     ergonomics: Ergonomics = Field(default_factory=Ergonomics)
 
@@ -177,8 +211,10 @@ class Task(_Strict):
         if preset is None:  # the field's own validation names it
             return data
         data = dict(data)
-        for key in ("subject", "ranges", "objective"):
+        for key in ("subject", "ranges", "objective", "grip"):
             data.setdefault(key, preset[key])
+        if isinstance(data["grip"], str) and data["grip"] in GRIPS:  # a named grip is stored as numbers
+            data["grip"] = dict(GRIPS[data["grip"]])
         # The schema gives `kind` the default "paper", so `{"transcription": {}}` is valid
         # input and means the seed's transcription (the tagged union alone would refuse it).
         tr = data.get("transcription", {})

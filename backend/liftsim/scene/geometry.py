@@ -13,6 +13,9 @@ from typing import Any
 
 import numpy as np
 
+from liftsim.problem.surfaces import task_surfaces
+from liftsim.problem.task import parse_task
+
 # Torque as a share of the joint's limit on the side of its sign (the measure of
 # analysis/joint_load.py's `peak_ratio`), shown as a stepped green → amber → red scale.
 TORQUE_SHARE_STOPS = ((0.0, (46, 160, 67)), (0.5, (240, 190, 40)), (0.8, (235, 120, 30)), (1.0, (200, 30, 30)))
@@ -79,29 +82,26 @@ def capsule_mesh(length_m: float, radius_y_m: float, radius_z_m: float, n_around
     return np.asarray(verts, dtype=np.float32), np.asarray(faces, dtype=np.uint32)
 
 
-SURFACE_FLOOR_BELOW_M = 0.03  # a box bottom this close to the floor rests on the floor
-SURFACE_SHELF_FROM_M = 1.0  # above this a surface is called a shelf, below it a table
-
-
-def surface_at(box_bottom_m: float) -> str:
-    """floor / table / shelf for the height of the box's bottom above the floor."""
-    if box_bottom_m < SURFACE_FLOOR_BELOW_M:
-        return "floor"
-    return "table" if box_bottom_m < SURFACE_SHELF_FROM_M else "shelf"
-
-
 def surfaces(result: dict[str, Any]) -> dict[str, dict[str, Any]]:
-    """The surfaces the box starts on and ends on, read from the box's path at t = 0 and t = T:
-    {"start"|"end": {kind, height_m (top, above the floor), x_m (centre), depth_m}}."""
-    box = result["task"]["box"]
-    ankle_h = float(result["model"].get("ankle_height", 0.0))
-    com = np.asarray(result["trajectory"]["box_com"], dtype=float)
+    """The surfaces the box starts on and ends on, as the problem knows them (problem/surfaces.py:
+    top at the box's bottom, near edge under its centre, reaching beyond its far face):
+    {"start"|"end": {kind, height_m (top, above the floor), x_m (centre), depth_m}}. A task that
+    keeps no surfaces (`"surfaces": "none"`) still shows where its box rests."""
+    # the task as the trajectory says it was met (measured and synthetic results carry partial tasks)
+    tr, model, task_in = result["trajectory"], result["model"], result["task"]
+    wrist = np.asarray(tr["points"]["wrist"], dtype=float)
+    grip = model.get("box_grip_m") or {"x": 0.0, "y": 0.0}
+    task = parse_task({"box": task_in["box"], "duration": 1.0, "grip": grip, "subject": "seed",
+                       "start": {"x": float(wrist[0, 0]), "y": float(wrist[0, 1])},
+                       "end": {"x": float(wrist[-1, 0]), "y": float(wrist[-1, 1])}})
+    ankle_h = float(model.get("ankle_height", 0.0))
+    derived = task_surfaces(task, ankle_h)
+    obstacle = task_in.get("surfaces", "derived") == "derived"
     out = {}
-    for end, (x, y) in (("start", com[0]), ("end", com[-1])):
-        top = max(0.0, float(y) - float(box["height"]) / 2.0 + ankle_h)
-        kind = surface_at(top)
-        out[end] = {"kind": kind, "height_m": 0.0 if kind == "floor" else top, "x_m": float(x),
-                    "depth_m": float(box["depth"]) + 0.10}
+    for end, sf in derived.items():
+        x_near = sf.edge_x if sf.kind != "floor" else sf.edge_x - task.box.depth / 2 - 0.05
+        out[end] = {"kind": sf.kind, "height_m": sf.height_m, "x_m": (x_near + sf.far_x) / 2,
+                    "depth_m": sf.far_x - x_near, "obstacle": obstacle and sf.kind != "floor"}
     return out
 
 

@@ -57,12 +57,13 @@ class Collocation(Transcription):
             integration.append(QD[:, k + 1] - QD[:, k] - h / 2 * (a0 + a1))
             integration.append(Q[:, k + 1] - Q[:, k] - h * QD[:, k] - h**2 / 6 * (2 * a0 + a1))
             # seed eq. (17): elevating
-            elevating.append(con.wrist_height(Q[:, k + 1], P) - con.wrist_height(Q[:, k], P))
+            elevating.append(con.elevating(Q[:, k], Q[:, k + 1], P))
         g = Constraints()
         g.add("integration", integration, 0.0, 0.0)
         g.add("id", [con.id_residual(Q[:, k], QD[:, k], QDD[:, k], TAU[:, k], P) for k in range(N)], 0.0, 0.0)  # (19)
         g.add("elevating", elevating, 0.0, np.inf)
-        g.add("collision", [con.collision_margins(Q[:, k], P) for k in range(N)], 0.0, np.inf)  # eqs. (20)-(22)
+        g.add("collision", [con.collision_margins(Q[:, k], P) for k in range(N)], con.clearance_lower_bounds(N),
+              np.inf)  # eqs. (20)-(22), and the surfaces
         g.add("floor", [con.box_bottom(Q[:, k], P) for k in range(N)],  # the box stays above the floor
               lambda rt, ctx: -rt.body.ankle_height, np.inf)
         g.add("id_mid", id_mid, 0.0, 0.0)
@@ -71,8 +72,9 @@ class Collocation(Transcription):
             g.add("tma", [con.tma(Q[:, k], P) for k in range(N)], lambda rt, ctx: rt.body.heel_x,
                   lambda rt, ctx: rt.body.toe_x)
         g.add("technique", con.technique_row(Q[:, 0], P), -np.inf, 0.0)  # task `technique`, at lift-off
-        L = [obj.running_cost(TAU[:, k], QDD[:, k], P, Q[:, k]) for k in range(N)]
-        Lm = [obj.running_cost(tau_mid[k], (QDD[:, k] + QDD[:, k + 1]) / 2, P, q_mid[k]) for k in range(N - 1)]
+        L = [obj.running_cost(TAU[:, k], QDD[:, k], P, Q[:, k], k / (N - 1)) for k in range(N)]
+        Lm = [obj.running_cost(tau_mid[k], (QDD[:, k] + QDD[:, k + 1]) / 2, P, q_mid[k], (k + 0.5) / (N - 1))
+              for k in range(N - 1)]
         # Simpson quadrature of the running cost on each interval
         f = (10 / T) * sum(h / 6 * (L[k] + 4 * Lm[k] + L[k + 1]) for k in range(N - 1))
         self.x_blocks = {"nodes": slice(0, x.shape[0])}

@@ -218,10 +218,52 @@ def ik_posture(P: np.ndarray, which: str, rom: tuple[np.ndarray, np.ndarray], no
         nominal_deg = NOMINAL_START_DEG if which == "start" else NOMINAL_END_DEG
     qn = np.radians(nominal_deg)
     lo, hi = rom
-    lbg = np.r_[np.zeros(2), np.zeros(ng - 2)]
+    lbg = np.r_[np.zeros(2), con.clearance_lower_bounds(2)[: con.N_CLEARANCES]]  # a resting box: contact
     ubg = np.r_[np.zeros(2), np.full(ng - 2, np.inf)]
     sol = solver(x0=np.clip(qn, lo, hi), p=np.r_[Pw, qn], lbx=lo, ubx=hi, lbg=lbg, ubg=ubg)
     return np.asarray(sol["x"]).ravel()
+
+
+def ik_at(P: np.ndarray, wrist_xy, rom, nominal_deg) -> np.ndarray | None:
+    """`ik_posture` for any wrist point; None where the IK does not converge."""
+    Pw = np.array(P, dtype=float)
+    Pw[con.PARAM_INDEX["start"]] = wrist_xy
+    q = ik_posture(Pw, "start", rom, nominal_deg)
+    return q if _IK["solver"].stats()["success"] else None
+
+
+VIA_MARGIN_M = 0.03  # how far the guessed box path clears a surface's edge and top
+
+
+def via_postures(rt, qs: np.ndarray, qe: np.ndarray, s_knots: np.ndarray) -> np.ndarray:
+    """(5, len(s_knots)) postures at normalised times `s_knots` (first = qs, last = qe) for an
+    initial guess: linear interpolation, except that where the end surface is in the way
+    (problem/surfaces.py) the interior postures put the box on a path out behind its edge, up
+    above its top and over onto it (by IK, near the interpolated posture). A guess only: the
+    solve decides the path."""
+    lin = qs[:, None] + (qe - qs)[:, None] * np.asarray(s_knots)[None, :]
+    edge, top, bottom = np.asarray(rt.P)[con.PARAM_INDEX["surfaces"]][3:6]
+    task = rt.task
+    d, h, g = task.box.depth, task.box.height, np.array([task.grip.x, task.grip.y])
+    c0, c1 = np.array([task.start.x, task.start.y]) + g, np.array([task.end.x, task.end.y]) + g
+    if edge > 5.0 or c0[0] + d / 2 <= edge:  # no end surface, or the path does not meet it
+        return lin
+    x_behind = min(c0[0], edge - d / 2 - VIA_MARGIN_M)
+    above = top + h / 2 + VIA_MARGIN_M
+    starts_under = c0[1] + h / 2 <= bottom
+    out = lin.copy()
+    for k in range(1, len(s_knots) - 1):
+        s = s_knots[k]
+        if s <= 0.3:  # out behind the edge (still under a shelf, or rising beside a bench)
+            c = (x_behind, c0[1] + (0.05 if starts_under else 0.4) * (above - c0[1]))
+        elif s <= 0.6:
+            c = (x_behind, above)
+        else:
+            c = (c1[0], max(c1[1], above - VIA_MARGIN_M / 2))
+        q = ik_at(rt.P, np.asarray(c) - g, (rt.rom_lo, rt.rom_hi), np.degrees(lin[:, k]))
+        if q is not None:
+            out[:, k] = q
+    return out
 
 
 def ik_pairs_lazy(rt):

@@ -20,10 +20,10 @@ import time
 import casadi as ca
 import numpy as np
 
-from liftsim.model.dynamics import inverse_dynamics
+from liftsim.model.dynamics import grip_torques, inverse_dynamics
 from liftsim.problem import constraints as con
 from liftsim.problem import objectives as obj
-from liftsim.transcription.common import Constraints, Transcription, ik_pairs_lazy
+from liftsim.transcription.common import Constraints, Transcription, ik_pairs_lazy, via_postures
 
 N_CONTROL = 5
 N_SEQUENCES = 10
@@ -98,14 +98,15 @@ def node_function(tma_constraint: bool) -> ca.Function:
     the box bottom (1), the wrist x, y (2), [the TMA (1)] and the running cost (1)."""
     q, qd, qdd, tau = (ca.SX.sym(n, 5) for n in ("q", "qd", "qdd", "tau"))
     P = ca.SX.sym("P", con.N_PARAMS)
+    s = ca.SX.sym("s")  # normalised time of the node
     out = {"id": con.id_residual(q, qd, qdd, tau, P),  # seed eq. (19)
            "collision": con.collision_margins(q, P),  # seed eqs. (20)-(22)
            "box_bottom": con.box_bottom(q, P),
            "wrist": con.wrist_residual(q, P, "start") + con.param(P, "start"),  # wrist position
            "tma": con.tma(q, P) if tma_constraint else ca.SX(0, 1),
-           "cost": obj.running_cost(tau, qdd, P, q)}  # seed eq. (14-B), weighted and normalised
-    return ca.Function("paper_node", [q, qd, qdd, tau, P], [out[k] for k in NODE_OUTPUTS],
-                       ["q", "qd", "qdd", "tau", "P"], list(NODE_OUTPUTS))
+           "cost": obj.running_cost(tau, qdd, P, q, s)}  # seed eq. (14-B), weighted and normalised
+    return ca.Function("paper_node", [q, qd, qdd, tau, P, s], [out[k] for k in NODE_OUTPUTS],
+                       ["q", "qd", "qdd", "tau", "P", "s"], list(NODE_OUTPUTS))
 
 
 def check_times_normalised(per_interval: int = CHECKS_PER_INTERVAL) -> np.ndarray:
@@ -120,7 +121,7 @@ def _check_function() -> ca.Function:
     smooth collision margins (seed eqs. (20)-(22), as at the sequences), named outputs."""
     q, qd, qdd = (ca.SX.sym(n, 5) for n in ("q", "qd", "qdd"))
     P = ca.SX.sym("P", con.N_PARAMS)
-    tau = inverse_dynamics(q, qd, qdd, con.param(P, "body"), con.param(P, "box")[0])
+    tau = con.joint_torques(q, qd, qdd, P)
     return ca.Function("paper_check", [q, qd, qdd, P], [tau / con.param(P, "tau_scale"), con.collision_margins(q, P)],
                        ["q", "qd", "qdd", "P"], ["torque_scaled", "collision"])
 
@@ -170,16 +171,19 @@ class Paper(Transcription):
         QD = C @ ca.DM(B1.T) / T
         QDD = C @ ca.DM(B2.T) / T**2
         node = node_function(tma_constraint)
-        outs = [node(q=Q[:, j], qd=QD[:, j], qdd=QDD[:, j], tau=TAU[:, j], P=P) for j in range(N_SEQUENCES)]
+        outs = [node(q=Q[:, j], qd=QD[:, j], qdd=QDD[:, j], tau=TAU[:, j], P=P, s=s_nodes[j])
+                for j in range(N_SEQUENCES)]
         wrist = ca.horzcat(*[o["wrist"] for o in outs])
 
         g = Constraints()
         g.add("id", [o["id"] for o in outs], 0.0, 0.0)  # seed eq. (19)
         g.add("wrist", ca.vertcat(wrist[:, 0] - con.param(P, "start"), wrist[:, -1] - con.param(P, "end")),
               0.0, 0.0)  # seed eq. (18)
-        g.add("elevating", wrist[1, 1:] - wrist[1, :-1], 0.0, np.inf)  # seed eq. (17): y(t_j) ≥ y(t_{j−1})
+        # seed eq. (17), relaxed above the destination height (constraints.elevating)
+        g.add("elevating", [con.elevating(Q[:, j - 1], Q[:, j], P) for j in range(1, N_SEQUENCES)], 0.0, np.inf)
         g.add("rom", Q, lambda rt, ctx: rt.rom_lo, lambda rt, ctx: rt.rom_hi)  # seed eq. (13)
-        g.add("collision", [o["collision"] for o in outs], 0.0, np.inf)  # seed eqs. (20)-(22)
+        g.add("collision", [o["collision"] for o in outs], con.clearance_lower_bounds(N_SEQUENCES),
+              np.inf)  # seed eqs. (20)-(22), and the surfaces
         g.add("floor", [o["box_bottom"] for o in outs], lambda rt, ctx: -rt.body.ankle_height, np.inf)
         if tma_constraint:
             g.add("tma", [o["tma"] for o in outs], lambda rt, ctx: rt.body.heel_x, lambda rt, ctx: rt.body.toe_x)
@@ -206,7 +210,11 @@ class Paper(Transcription):
                   _slot_bound(lambda rt: _scaled_torque_limits(rt)[1] * (1 - m_tau), np.inf, 5, n_slots))
             g.add("rom_slots", QS, _slot_bound(lambda rt: rt.rom_lo + m_q, -np.inf, 5, n_slots),
                   _slot_bound(lambda rt: rt.rom_hi - m_q, np.inf, 5, n_slots))
-            g.add("collision_slots", coll_s, _slot_bound(lambda rt: np.full(4, m_coll), -np.inf, 4, n_slots), np.inf)
+            # (the surface rows' own smoothing keeps them about 1 mm clear: no margin added)
+            slot_coll = np.r_[np.full(len(con.COLLISION_SEGMENTS), m_coll),
+                              np.zeros(con.N_CLEARANCES - len(con.COLLISION_SEGMENTS))]
+            g.add("collision_slots", coll_s, _slot_bound(lambda rt: slot_coll, -np.inf, con.N_CLEARANCES, n_slots),
+                  np.inf)
         f = sum(o["cost"] for o in outs)
         name = "paper" + ("_tma" if tma_constraint else "") + ("_dense" if dense_limits else "") \
             + (f"_slots{n_slots}" if n_slots else "")
@@ -233,13 +241,16 @@ class Paper(Transcription):
         return None if self._s_check is None else self._s_check * _duration(P)
 
     def initial_guess(self, rt):
-        """IK start/end postures, knots interpolated linearly, torques from inverse dynamics of
-        that motion; later guesses only if needed."""
+        """IK start/end postures, the interior knots by IK of via points around the surfaces
+        (transcription.common.via_postures; linear interpolation where no surface is in the
+        way), torques from inverse dynamics of that motion; later guesses only if needed."""
         for qs, qe in ik_pairs_lazy(rt):
-            Cn = qs[:, None] + (qe - qs)[:, None] * KNOTS[None, :]
+            Cn = via_postures(rt, qs, qe, KNOTS)
             x0 = np.r_[Cn.ravel(order="F"), np.zeros(5 * N_SEQUENCES)]
             qn, qdn, qddn = self.dense(x0, rt.P, self.node_times(x0, rt.P))
-            taus = [np.asarray(inverse_dynamics(qn[j], qdn[j], qddn[j], rt.p_body, rt.task.box.mass)).ravel()
+            grip = (rt.task.grip.x, rt.task.grip.y)
+            taus = [np.asarray(inverse_dynamics(qn[j], qdn[j], qddn[j], rt.p_body, rt.task.box.mass)
+                               + grip_torques(qn[j], qdn[j], qddn[j], rt.p_body, rt.task.box.mass, grip)).ravel()
                     for j in range(N_SEQUENCES)]
             x0[5 * N_CONTROL:] = np.concatenate(taus)
             yield x0

@@ -19,6 +19,7 @@ import numpy as np
 from liftsim.model.dynamics import inverse_dynamics
 from liftsim.problem import constraints as con
 from liftsim.problem import objectives as obj
+from liftsim.transcription import mapped
 from liftsim.transcription.common import Constraints, Transcription, ik_pairs_lazy
 
 NV = 20  # per node: q, qd, qdd, tau
@@ -30,53 +31,128 @@ def _split(x, N):
     return X[0:5, :], X[5:10, :], X[10:15, :], X[15:20, :]
 
 
+def _node_rows(z, P):
+    """The rows of one node z = (q, q̇, q̈, τ): inverse dynamics (19), collision margins (20)-(22),
+    box bottom (above the floor), TMA (23)."""
+    q, qd, qdd, tau = z[0:5], z[5:10], z[10:15], z[15:20]
+    return {"id": con.id_residual(q, qd, qdd, tau, P), "collision": con.collision_margins(q, P),
+            "floor": con.box_bottom(q, P), "tma": con.tma(q, P)}
+
+
+def _interval_rows(z0, z1, tau_m, P, h):
+    """The rows of one interval [z0, z1] of length h: the exact integration of the linear q̈, inverse
+    dynamics at the midpoint of the cubic (torques there, so limits and quadrature see between the
+    nodes: closes an odd-even loophole) and seed eq. (17), elevating."""
+    q0, qd0, a0 = z0[0:5], z0[5:10], z0[10:15]
+    q1, qd1, a1 = z1[0:5], z1[5:10], z1[10:15]
+    q_m, qd_m = _midpoint(z0, z1, h)
+    return {"integration": ca.vertcat(qd1 - qd0 - h / 2 * (a0 + a1), q1 - q0 - h * qd0 - h**2 / 6 * (2 * a0 + a1)),
+            "id_mid": con.id_residual(q_m, qd_m, (a0 + a1) / 2, tau_m, P),
+            "elevating": con.wrist_height(q1, P) - con.wrist_height(q0, P)}
+
+
+def _midpoint(z0, z1, h):
+    """q and q̇ of the cubic at the interval's midpoint."""
+    q0, qd0, a0, a1 = z0[0:5], z0[5:10], z0[10:15], z1[10:15]
+    return q0 + h / 2 * qd0 + h**2 / 48 * (5 * a0 + a1), qd0 + h / 8 * (3 * a0 + a1)
+
+
+def _end_rows(q0, q1, P):
+    return {"wrist": ca.vertcat(con.wrist_residual(q0, P, "start"), con.wrist_residual(q1, P, "end")),  # (18)
+            "technique": con.technique_row(q0, P)}  # task `technique`, at lift-off
+
+
+def _node_cost(z, P):
+    return obj.running_cost(z[15:20], z[10:15], P, z[0:5])
+
+
+def _midpoint_cost(z0, z1, tau_m, P, h):
+    return obj.running_cost(tau_m, (z0[10:15] + z1[10:15]) / 2, P, _midpoint(z0, z1, h)[0])
+
+
+def _stages(tma_constraint: bool) -> tuple[mapped.Stage, mapped.Stage, mapped.Stage]:
+    """Node, interval and ends as mapped stages. Per-instance numbers: c = (quadrature weight) at
+    a node, c = (1/(N-1), quadrature weight) on an interval (h = T/(N-1))."""
+    node = mapped.Stage("colloc_node", NV, 1, ("id", "collision", "floor") + (("tma",) if tma_constraint else ()),
+                        lambda w, P, c: _node_rows(w, P), lambda w, P, c: c[0] * _node_cost(w, P))
+
+    def interval_rows(w, P, c):
+        return _interval_rows(w[0:NV], w[NV:2 * NV], w[2 * NV:], P, con.param(P, "duration") * c[0])
+
+    def interval_cost(w, P, c):
+        return c[1] * _midpoint_cost(w[0:NV], w[NV:2 * NV], w[2 * NV:], P, con.param(P, "duration") * c[0])
+
+    interval = mapped.Stage("colloc_interval", 2 * NV + 5, 2, ("integration", "id_mid", "elevating"),
+                            interval_rows, interval_cost)
+    ends = mapped.Stage("colloc_ends", 10, 1, ("wrist", "technique"), lambda w, P, c: _end_rows(w[0:5], w[5:10], P))
+    return node, interval, ends
+
+
+def _flat(x, P, N, tma_constraint):
+    """The rows as (rows, instances) matrices of mapped stages (mapped.MappedNLP); Simpson's rule
+    (10/T)·Σ h/6 (L_k + 4 L_mid + L_k+1) as per-instance weights 10/(6(N−1))·(1, 2, …, 2, 1) and 4·that."""
+    node, interval, ends = _stages(tma_constraint)
+    k = np.arange(N)
+    w = 10.0 / (6.0 * (N - 1))
+    z = NV * k[None, :] + np.arange(NV)[:, None]  # (20, N) indices of each node's variables
+    tm = NV * N + 5 * np.arange(N - 1)[None, :] + np.arange(5)[:, None]
+    ends_idx = np.r_[np.arange(5), NV * (N - 1) + np.arange(5)][:, None]
+    return mapped.MappedNLP(x, P, [
+        (node, z, np.where((k == 0) | (k == N - 1), w, 2 * w)[None, :]),
+        (interval, np.vstack([z[:, :-1], z[:, 1:], tm]), np.vstack([np.full(N - 1, 1.0 / (N - 1)), np.full(N - 1, 4 * w)])),
+        (ends, ends_idx, np.zeros((1, 1)))])
+
+
+def _unrolled(x, P, N, tma_constraint):
+    """The same rows and cost written out node by node on SX symbols (the build grows with N)."""
+    Z = ca.reshape(x[: NV * N], NV, N)
+    TM = ca.reshape(x[NV * N:], 5, N - 1)
+    T = con.param(P, "duration")
+    h = T / (N - 1)
+    nodes = [_node_rows(Z[:, k], P) for k in range(N)]
+    intervals = [_interval_rows(Z[:, k], Z[:, k + 1], TM[:, k], P, h) for k in range(N - 1)]
+    blocks = {b: [r[b] for r in rows] for rows in (nodes, intervals) for b in rows[0]}
+    blocks.update(_end_rows(Z[0:5, 0], Z[0:5, N - 1], P))
+    L = [_node_cost(Z[:, k], P) for k in range(N)]
+    Lm = [_midpoint_cost(Z[:, k], Z[:, k + 1], TM[:, k], P, h) for k in range(N - 1)]
+    f = (10 / T) * sum(h / 6 * (L[k] + 4 * Lm[k] + L[k + 1]) for k in range(N - 1))
+    return blocks, f
+
+
 class Collocation(Transcription):
-    """Direct collocation on N uniform nodes. Keyword construction: `n_nodes`, `tma_constraint`."""
+    """Direct collocation on N uniform nodes. Keyword construction: `n_nodes`, `tma_constraint`;
+    `flat` (default) maps one node's, one interval's and the ends' Functions and their derivatives
+    over the grid (transcription/mapped.py); `flat=False` writes every node out on SX symbols:
+    the same NLP, kept to compare the two (tests/transcription, bench/bench_build.py)."""
 
     kind = "collocation"
 
-    def __init__(self, *, n_nodes: int, tma_constraint: bool = False):
+    def __init__(self, *, n_nodes: int, tma_constraint: bool = False, flat: bool = True):
         t0 = time.perf_counter()
         N = self.n_nodes = n_nodes
-        x = ca.SX.sym("x", NV * N + 5 * (N - 1))  # node states, then interval-midpoint torques
-        P = ca.SX.sym("P", con.N_PARAMS)
-        Q, QD, QDD, TAU = _split(x, N)
-        T = con.param(P, "duration")
-        h = T / (N - 1)
-        TAU_MID = ca.reshape(x[NV * N:], 5, N - 1)
-        tau_mid = [TAU_MID[:, k] for k in range(N - 1)]
-        integration, id_mid, elevating, q_mid = [], [], [], []
-        for k in range(N - 1):
-            a0, a1 = QDD[:, k], QDD[:, k + 1]
-            # the interval midpoint, from the cubic itself: torques there by inverse dynamics, so
-            # limits and quadrature see between the nodes (closes an odd-even loophole)
-            q_m = Q[:, k] + h / 2 * QD[:, k] + h**2 / 48 * (5 * a0 + a1)
-            qd_m = QD[:, k] + h / 8 * (3 * a0 + a1)
-            id_mid.append(con.id_residual(q_m, qd_m, (a0 + a1) / 2, tau_mid[k], P))
-            q_mid.append(q_m)
-            integration.append(QD[:, k + 1] - QD[:, k] - h / 2 * (a0 + a1))
-            integration.append(Q[:, k + 1] - Q[:, k] - h * QD[:, k] - h**2 / 6 * (2 * a0 + a1))
-            # seed eq. (17): elevating
-            elevating.append(con.wrist_height(Q[:, k + 1], P) - con.wrist_height(Q[:, k], P))
-        g = Constraints()
-        g.add("integration", integration, 0.0, 0.0)
-        g.add("id", [con.id_residual(Q[:, k], QD[:, k], QDD[:, k], TAU[:, k], P) for k in range(N)], 0.0, 0.0)  # (19)
-        g.add("elevating", elevating, 0.0, np.inf)
-        g.add("collision", [con.collision_margins(Q[:, k], P) for k in range(N)], 0.0, np.inf)  # eqs. (20)-(22)
-        g.add("floor", [con.box_bottom(Q[:, k], P) for k in range(N)],  # the box stays above the floor
-              lambda rt, ctx: -rt.body.ankle_height, np.inf)
-        g.add("id_mid", id_mid, 0.0, 0.0)
-        g.add("wrist", [con.wrist_residual(Q[:, 0], P, "start"), con.wrist_residual(Q[:, N - 1], P, "end")], 0.0, 0.0)
+        sym = ca.MX if flat else ca.SX
+        x = sym.sym("x", NV * N + 5 * (N - 1))  # node states, then interval-midpoint torques
+        P = sym.sym("P", con.N_PARAMS)
+        if flat:
+            nlp = _flat(x, P, N, tma_constraint)
+            blocks, f = nlp.blocks, nlp.f
+        else:
+            blocks, f = _unrolled(x, P, N, tma_constraint)
+        g = Constraints()  # the row order every solve, refine.py and result.py rely on
+        g.add("integration", blocks["integration"], 0.0, 0.0)
+        g.add("id", blocks["id"], 0.0, 0.0)  # (19)
+        g.add("elevating", blocks["elevating"], 0.0, np.inf)
+        g.add("collision", blocks["collision"], 0.0, np.inf)  # eqs. (20)-(22)
+        g.add("floor", blocks["floor"], lambda rt, ctx: -rt.body.ankle_height, np.inf)  # the box stays above the floor
+        g.add("id_mid", blocks["id_mid"], 0.0, 0.0)
+        g.add("wrist", blocks["wrist"], 0.0, 0.0)
         if tma_constraint:
-            g.add("tma", [con.tma(Q[:, k], P) for k in range(N)], lambda rt, ctx: rt.body.heel_x,
-                  lambda rt, ctx: rt.body.toe_x)
-        g.add("technique", con.technique_row(Q[:, 0], P), -np.inf, 0.0)  # task `technique`, at lift-off
-        L = [obj.running_cost(TAU[:, k], QDD[:, k], P, Q[:, k]) for k in range(N)]
-        Lm = [obj.running_cost(tau_mid[k], (QDD[:, k] + QDD[:, k + 1]) / 2, P, q_mid[k]) for k in range(N - 1)]
-        # Simpson quadrature of the running cost on each interval
-        f = (10 / T) * sum(h / 6 * (L[k] + 4 * Lm[k] + L[k + 1]) for k in range(N - 1))
+            g.add("tma", blocks["tma"], lambda rt, ctx: rt.body.heel_x, lambda rt, ctx: rt.body.toe_x)
+        g.add("technique", blocks["technique"], -np.inf, 0.0)
         self.x_blocks = {"nodes": slice(0, x.shape[0])}
-        self._compile(f"colloc{N}" + ("_tma" if tma_constraint else ""), x, P, f, g, t0=t0)
+        options = nlp.derivative_options(g.g(), g.slices()) if flat else None
+        self._compile(f"colloc{N}" + ("_tma" if tma_constraint else "") + ("" if flat else "_unrolled"),
+                      x, P, f, g, options=options, t0=t0)
 
     def variable_bounds(self, rt):
         N = self.n_nodes

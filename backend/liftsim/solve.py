@@ -25,7 +25,7 @@ from liftsim.result import build_result
 from liftsim.transcription import collocation, paper
 from liftsim.transcription.common import Transcription
 
-__all__ = ["get_solver", "prepare", "solve_task", "structure_key", "warm_guess"]
+__all__ = ["get_solver", "prepare", "slot_solver_of", "solve_guesses", "solve_task", "structure_key", "warm_guess"]
 
 _CACHE: dict[str, Transcription] = {}
 MAX_ATTEMPTS = 3  # deterministic multistart: fallback initial guesses only after a failure
@@ -110,43 +110,33 @@ def _guesses(built: Transcription, rt, x_warm):
         yield "ik", x0
 
 
-def solve_task(task, progress: Callable[[dict], None] | None = None, multistart: int = 1,
-               initial_guess: dict | None = None) -> dict[str, Any]:
-    """Solve one task; raises TaskUnreachable before any solve, SolveFailed(reason, result).
+def slot_solver_of(key: str, on_build: Callable[[float], None] | None = None):
+    """For limit_checks "adaptive": n → the compiled check-slot solver with n slots (liftsim.refine),
+    built on first use (`on_build` gets its build time); None for any other structure."""
+    if parse_structure_key(key)[3] != ("adaptive",):
+        return None
 
-    Deterministic: the first initial guess is inverse kinematics of the start/end postures;
-    fallback guesses are tried only after a failure. With `multistart` = k > 1, the first k
-    deterministic guesses are all solved and the converged solution of lowest objective kept.
+    def slot_solver(n_slots: int) -> Transcription:
+        t_build = time.perf_counter()
+        b, reused = get_solver(_slots_key(key, n_slots))
+        if not reused and on_build is not None:
+            on_build(time.perf_counter() - t_build)
+        return b
 
-    `initial_guess`: a previous result (e.g. a neighbouring sweep point) of the same structure
-    key; its `solver.x_opt` is the first guess (warm start) and the IK guesses follow only if
-    that solve fails. A result of another structure (or without x_opt) is not used: the cold
-    guess is, and `solver.initial_guess_note` says why. `solver.initial_guess` names the guess
-    of the returned solution ("ik" or "warm:x_opt"). Same task + same guess → same result."""
-    rt = resolve(task)  # body, limits, ranges, parameters, objective: derived here, once
-    task, spec = rt.task, rt.spec
-    check_reach(task, rt.body)
-    progress = _counting(progress)
-    key = structure_key(task)
-    t_build = time.perf_counter()
-    built, reused = get_solver(key)
-    build_time_s = 0.0 if reused else time.perf_counter() - t_build
+    return slot_solver
+
+
+def solve_guesses(built: Transcription, rt, x_warm=None, multistart: int = 1, progress=None,
+                  slot_solver: Callable[[int], Transcription] | None = None) -> dict[str, Any]:
+    """The solves of one task: the warm start (if any), then the deterministic IK guesses, each
+    only after the previous failed (or the first `multistart` of them all); for limit_checks
+    "adaptive" (`slot_solver` given), constraint generation after each converged solve. Returns
+    the best run (converged first, then lowest objective: x, f, label, success, status,
+    iterations, refinement), every attempt, and the solve and guess times."""
     bounds = built.bounds(rt)
-
-    slot_solver = None
-    if parse_structure_key(key)[3] == ("adaptive",):
-        def slot_solver(n_slots: int) -> Transcription:
-            nonlocal build_time_s
-            t_build = time.perf_counter()
-            b, slots_reused = get_solver(_slots_key(key, n_slots))
-            if not slots_reused:
-                build_time_s += time.perf_counter() - t_build
-            return b
-
     attempts = []
     total_solve = 0.0
     guess_time = 0.0
-    x_warm, guess_note = warm_guess(initial_guess, key, built)
     guesses = _guesses(built, rt, x_warm)
     best = None
     for i in range(max(MAX_ATTEMPTS, multistart) + (x_warm is not None)):
@@ -177,6 +167,36 @@ def solve_task(task, progress: Callable[[dict], None] | None = None, multistart:
             best = out
         if best["success"] and i + 1 >= multistart:
             break
+    return {"best": best, "attempts": attempts, "solve_time_s": total_solve, "guess_time_s": guess_time}
+
+
+def solve_task(task, progress: Callable[[dict], None] | None = None, multistart: int = 1,
+               initial_guess: dict | None = None) -> dict[str, Any]:
+    """Solve one task; raises TaskUnreachable before any solve, SolveFailed(reason, result).
+
+    Deterministic: the first initial guess is inverse kinematics of the start/end postures;
+    fallback guesses are tried only after a failure. With `multistart` = k > 1, the first k
+    deterministic guesses are all solved and the converged solution of lowest objective kept.
+
+    `initial_guess`: a previous result (e.g. a neighbouring sweep point) of the same structure
+    key; its `solver.x_opt` is the first guess (warm start) and the IK guesses follow only if
+    that solve fails. A result of another structure (or without x_opt) is not used: the cold
+    guess is, and `solver.initial_guess_note` says why. `solver.initial_guess` names the guess
+    of the returned solution ("ik" or "warm:x_opt"). Same task + same guess → same result."""
+    rt = resolve(task)  # body, limits, ranges, parameters, objective: derived here, once
+    task, spec = rt.task, rt.spec
+    check_reach(task, rt.body)
+    progress = _counting(progress)
+    key = structure_key(task)
+    t_build = time.perf_counter()
+    built, reused = get_solver(key)
+    build_time_s = 0.0 if reused else time.perf_counter() - t_build
+    slot_builds: list[float] = []
+    slot_solver = slot_solver_of(key, slot_builds.append)
+    x_warm, guess_note = warm_guess(initial_guess, key, built)
+    run = solve_guesses(built, rt, x_warm, multistart, progress, slot_solver)
+    best, attempts, total_solve, guess_time = run["best"], run["attempts"], run["solve_time_s"], run["guess_time_s"]
+    build_time_s += sum(slot_builds)
     x_opt, refinement = best["x"], best["refinement"]
     solver_info = {
         "success": best["success"],

@@ -23,7 +23,7 @@ FREE = tuple(TRUTH)
 def test_recovers_known_weights():
     base = Trial.from_measurement("stoop1", millard(1))
     w_true = weights_of([TRUTH[k] for k in FREE], FREE, {"dynamic_effort": 1.0})
-    phi, ok = predict(Trial("truth", base.task, base.measured_phi_deg), w_true)
+    phi, ok, _ = predict(Trial("truth", base.task, base.measured_phi_deg), w_true)
     assert ok
     synthetic = Trial("synthetic", base.task, phi)
     start = {k: v + 0.5 for k, v in TRUTH.items()}

@@ -21,7 +21,7 @@ def _task(n_nodes, **over):
 STRUCTURES = {
     "seed, 12 nodes": _task(12),
     "default preset, 16 nodes": {"preset": "default", "transcription": {"kind": "collocation", "n_nodes": 16},
-                                 "start": SEED_TASK["start"], "end": SEED_TASK["end"]},
+                                 **{k: SEED_TASK[k] for k in ("start", "end", "box", "duration")}},
     "dynamic effort, 20 nodes": _task(20, objective="dynamic_effort"),
     "tma_constraint, 14 nodes": _task(14, objective="tma_constraint"),
     "weights with posture, squat, 12 nodes": _task(12, technique="squat", objective={"weights": {
@@ -51,7 +51,7 @@ def test_same_layout_values_and_derivatives(tma):
         for name, args in (("nlp_f", (x, rt.P)), ("nlp_g", (x, rt.P)), ("nlp_grad_f", (x, rt.P)),
                            ("nlp_jac_g", (x, rt.P)), ("nlp_hess_l", (x, rt.P, 0.7, lam_g))):
             fa, fb = flat.solver.get_function(name), unrolled.solver.get_function(name)
-            for va, vb in zip(fa(*args), fb(*args)):
+            for va, vb in zip(fa.call(list(args)), fb.call(list(args))):
                 va, vb = np.asarray(va.full()), np.asarray(vb.full())
                 if name == "nlp_hess_l":  # Ipopt reads the upper triangle; compare the symmetric matrices
                     va, vb = np.triu(va) + np.triu(va, 1).T, np.triu(vb) + np.triu(vb, 1).T

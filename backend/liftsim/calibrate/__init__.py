@@ -1,6 +1,6 @@
 """Calibration of the objective's weights to measured lifts (inverse optimal control)."""
 
-from liftsim.calibrate.fit import calibrate, leave_one_out, loss, trial_errors
+from liftsim.calibrate.fit import calibrate, folds_of, leave_one_out, loss, trial_errors
 from liftsim.calibrate.inner import Trial, predict
 
-__all__ = ["Trial", "calibrate", "leave_one_out", "loss", "predict", "trial_errors"]
+__all__ = ["Trial", "calibrate", "folds_of", "leave_one_out", "loss", "predict", "trial_errors"]

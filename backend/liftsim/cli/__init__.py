@@ -1,4 +1,4 @@
-"""`liftsim` command line (docs/contract.md, "CLI"): solve.py, sweep.py and service.py hold the
+"""`liftsim` command line (docs/contract.md, "CLI"): solve.py, sweep.py, calibrate.py and service.py hold the
 sub-commands. Each is imported when it runs, so `liftsim serve` never loads the engine and
 `liftsim example-task` answers at once."""
 
@@ -23,6 +23,13 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("sweep", help="run a parameter sweep locally")
     p.add_argument("spec", help="sweep spec JSON file")
     p.add_argument("-o", "--output", help="write the sweep table (JSON) here")
+
+    p = sub.add_parser("calibrate", help="fit the objective's weights to measured lifts")
+    p.add_argument("measured", nargs="+", help="measured-lift JSON files (liftsim.measured_lift/1)")
+    p.add_argument("--workers", type=int, default=1, help="processes solving each evaluation's trials")
+    p.add_argument("--max-evals", type=int, default=40, help="loss evaluations (Nelder-Mead)")
+    p.add_argument("--folds", action="store_true", help="also cross-validate (one subject, or one trial, out)")
+    p.add_argument("-o", "--output", help="write the fit (JSON) here")
 
     p = sub.add_parser("serve", help="API + UI")
     p.add_argument("--host", default=None)
@@ -57,6 +64,10 @@ def main(argv: list[str] | None = None) -> int:
         from liftsim.cli.sweep import sweep_command
 
         return sweep_command(args)
+    if args.command == "calibrate":
+        from liftsim.cli.calibrate import calibrate_command
+
+        return calibrate_command(args)
     if args.command in ("serve", "worker", "run", "migrate", "openapi"):
         from liftsim.cli import service
 

@@ -1,0 +1,78 @@
+"""Collocation build and solve against the grid size: the NLP written out node by node
+("unrolled", `Collocation(flat=False)`) and the stages mapped over the grid ("mapped", the
+default: transcription/mapped.py), side by side in one run. Prints medians; no assertions.
+
+    .venv/bin/python bench/bench_build.py [--runs 3] [--nodes 20 40 80 160]
+
+Every measurement is a fresh process (so "build" includes what a worker or a CLI call pays
+once: for "mapped" also the stage Functions and their derivatives). Per process, with the seed
+lift on N collocation nodes:
+- build: the Collocation constructor (NLP, derivatives, nlpsol), wall seconds;
+- cold: build + the first solve_task (IK guess, Ipopt, result assembly), wall seconds;
+- warm: Ipopt's time of a repeated solve of the same task (solver.solve_time_s), median of 5.
+The load average is printed because the machine is shared (wall time inflates under load).
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+
+def _one(n_nodes: int, flat: bool) -> dict:
+    from liftsim import solve
+    from liftsim.problem.task import SEED_TASK
+    from liftsim.transcription.collocation import Collocation
+
+    task = dict(copy.deepcopy(SEED_TASK), transcription={"kind": "collocation", "n_nodes": n_nodes})
+    t0 = time.perf_counter()
+    built = Collocation(n_nodes=n_nodes, flat=flat)
+    build = time.perf_counter() - t0
+    solve._CACHE[solve.structure_key(task)] = built
+    first = solve.solve_task(task)
+    cold = time.perf_counter() - t0
+    warm = [solve.solve_task(task)["solver"]["solve_time_s"] for _ in range(5)]
+    return {"build_s": build, "cold_s": cold, "warm_s": statistics.median(warm),
+            "objective": first["solver"]["objective"], "iterations": first["solver"]["iterations"]}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--runs", type=int, default=3, help="fresh processes per cell")
+    ap.add_argument("--nodes", type=int, nargs="+", default=[20, 40, 80, 160])
+    ap.add_argument("--one", nargs=2, metavar=("N", "MODE"), help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.one:
+        print(json.dumps(_one(int(args.one[0]), args.one[1] == "mapped")))
+        return
+    load0 = os.getloadavg()
+    rows = {}
+    for n in args.nodes:
+        for mode in ("unrolled", "mapped"):
+            runs = [json.loads(subprocess.run([sys.executable, __file__, "--one", str(n), mode], check=True,
+                                              capture_output=True, text=True).stdout.splitlines()[-1])
+                    for _ in range(args.runs)]
+            rows[n, mode] = {k: statistics.median(r[k] for r in runs) for k in runs[0]}
+            print(f"  {n} nodes {mode}: " + ", ".join(f"{k} {v:.4g}" for k, v in rows[n, mode].items()), flush=True)
+    load1 = os.getloadavg()
+    print(f"\nseed lift, collocation; medians of {args.runs} fresh processes; load average "
+          f"{load0[0]:.1f} before, {load1[0]:.1f} after (2 cores)")
+    print(f"{'nodes':>5} | {'build s':>17} | {'warm solve s':>17} | {'cold build+solve s':>19} | objective diff")
+    print(f"{'':>5} | {'unrolled':>8} {'mapped':>8} | {'unrolled':>8} {'mapped':>8} | {'unrolled':>9} {'mapped':>9} |")
+    for n in args.nodes:
+        u, m = rows[n, "unrolled"], rows[n, "mapped"]
+        print(f"{n:>5} | {u['build_s']:8.2f} {m['build_s']:8.2f} | {u['warm_s']:8.3f} {m['warm_s']:8.3f} | "
+              f"{u['cold_s']:9.2f} {m['cold_s']:9.2f} | {abs(u['objective'] - m['objective']):.1e}")
+    if 40 in args.nodes and 160 in args.nodes:
+        for mode in ("unrolled", "mapped"):
+            print(f"{mode}: build 160 / build 40 = {rows[160, mode]['build_s'] / rows[40, mode]['build_s']:.2f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -9,6 +9,13 @@ cross-validation (docs/measurements.md, "Calibration").
    `compare_lift`: per trial and per angle the RMSE of the seed preset, today's default,
    dynamic effort, the calibrated weights in-sample, and the fold's weights held out.
 `--write` stores the full fit as the `"calibrated"` preset (backend/liftsim/calibrate/calibrated.json).
+
+`--speed N` instead times one fit on N recordings (40 evaluations unless --max-evals), serial
+and with `--workers` processes, in one run, and checks that both give the same history. Only
+three Millard trials exist, so beyond them the recordings are SYNTHETIC variants of those
+three, each labelled by what was changed: the task's duration scaled (the measured angles are
+on normalised time, so they stay a plausible target), the box mass changed, or the wrist
+targets moved. They measure speed, not the model's fidelity.
 """
 
 from __future__ import annotations
@@ -25,6 +32,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "backend"))
 
 from liftsim.calibrate import Trial, calibrate, leave_one_out  # noqa: E402
+from liftsim.cli.calibrate import FitProgress  # noqa: E402
 from liftsim.measure import from_json  # noqa: E402
 from liftsim.measure.compare import compare_lift  # noqa: E402
 from liftsim.measure.format import JOINTS, SEGMENTS  # noqa: E402
@@ -51,22 +59,68 @@ def _summary(c):
             "mean_joint_rmse_deg": c["joint_angles"]["mean_rmse_deg"]}
 
 
+# the synthetic variants of each Millard trial (label: task changes), cycled until N recordings
+VARIANTS = (("duration x0.85", lambda t: {"duration": round(t["duration"] * 0.85, 4)}),
+            ("duration x1.15", lambda t: {"duration": round(t["duration"] * 1.15, 4)}),
+            ("box +3 kg", lambda t: {"box": {**t["box"], "mass": t["box"]["mass"] + 3.0}}),
+            ("targets 3 cm nearer", lambda t: {"start": {**t["start"], "x": t["start"]["x"] - 0.03},
+                                               "end": {**t["end"], "x": t["end"]["x"] - 0.03}}))
+
+
+def recordings(trials: list[Trial], n: int) -> list[Trial]:
+    """The Millard trials, then labelled synthetic variants of them, n in all."""
+    out = [t.fresh() for t in trials]
+    for label, change in VARIANTS:
+        for t in trials:
+            if len(out) < n:
+                out.append(Trial(f"{t.name} SYNTHETIC {label}", {**t.task, **change(t.task)}, t.measured_phi_deg,
+                                 t.subject))
+    if len(out) < n:
+        raise SystemExit(f"--speed: at most {len(out)} recordings ({len(trials)} trials x {1 + len(VARIANTS)})")
+    return out[:n]
+
+
+def speed(trials: list[Trial], n: int, max_evals: int, workers: int) -> None:
+    import os
+
+    recs = recordings(trials, n)
+    print(f"calibration speed: {n} recordings ({sum('SYNTHETIC' in t.name for t in recs)} synthetic), "
+          f"{max_evals} evaluations, load average {os.getloadavg()[0]:.1f} (2 cores)", flush=True)
+    fits = {}
+    for w in (1, workers):
+        fits[w] = calibrate([t.fresh() for t in recs], max_evals=max_evals, workers=w,
+                            progress=FitProgress(label=f"  [{w} worker(s)] "))
+    for w, fit in fits.items():
+        print(f"{w} worker(s): wall {fit['wall_time_s']:.1f} s, {fit['evaluations']} evaluations, "
+              f"{fit['inner_solves']} inner solves ({fit['cold_inner_solves']} cold), loss {fit['loss_deg']:.3f} deg, "
+              f"failed at best: {sorted(fit['failures']['failed_at_best']) or 'none'}; failures per trial "
+              f"{fit['failures']['per_trial'] or 'none'}")
+    print(f"speed-up {fits[1]['wall_time_s'] / fits[workers]['wall_time_s']:.2f}x; same history as serial: "
+          f"{fits[1]['history'] == fits[workers]['history']}; load average now {os.getloadavg()[0]:.1f}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--max-evals", type=int, default=60, help="Nelder-Mead evaluations per fit")
+    ap.add_argument("--max-evals", type=int, default=None, help="Nelder-Mead evaluations per fit (60; --speed: 40)")
     ap.add_argument("--write", action="store_true", help=f"store the fit in {CALIBRATED_PRESET.name}")
+    ap.add_argument("--speed", type=int, metavar="N", help="time one fit on N recordings, serial and parallel")
+    ap.add_argument("--workers", type=int, default=2, help="processes per fit (--speed: of the parallel one)")
     args = ap.parse_args()
     meas = {k: from_json(p.read_text()) for k, p in TRIALS.items()}
     trials = [Trial.from_measurement(k, m) for k, m in meas.items()]
+    if args.speed:
+        speed(trials, args.speed, args.max_evals or 40, args.workers)
+        return
+    args.max_evals = args.max_evals or 60
 
     t0 = time.perf_counter()
-    full = calibrate(trials, max_evals=args.max_evals)
+    full = calibrate(trials, max_evals=args.max_evals, workers=args.workers)
     wall = time.perf_counter() - t0
     print(f"calibration on {len(trials)} trials, {len(full['log10_weights'])} free weights: wall {wall:.1f} s "
           f"(goal <= 120 s), {full['evaluations']} loss evaluations, {full['inner_solves']} inner solves "
           f"({full['cold_inner_solves']} cold), loss {full['start_loss_deg']:.2f} -> {full['loss_deg']:.2f} deg")
     print("  weights: " + ", ".join(f"{k} {v:.4g}" for k, v in full["weights"].items()))
-    folds = leave_one_out(trials, max_evals=args.max_evals)
+    folds = leave_one_out(trials, max_evals=args.max_evals, workers=args.workers)
     for f in folds:
         print(f"  fold without {f['held_out']}: weights "
               + ", ".join(f"{k} {v:.4g}" for k, v in f["fit"]["weights"].items())
@@ -80,7 +134,7 @@ def main() -> None:
     table = {}
     for stem, m in meas.items():
         ph = lift_phase(m)
-        held = next(f for f in folds if f["held_out"] == stem)
+        held = next(f for f in folds if stem in f["held_out"])
         runs = {**problems, "calibrated held-out": {"objective": {"weights": held["fit"]["weights"]}}}
         for label, over in runs.items():
             res = solve_task(extract_task(m, ph, **over))
@@ -104,10 +158,11 @@ def main() -> None:
                     "per_trial": table["calibrated in-sample"], "loss_during_fit_deg": full["loss_deg"],
                     "start_loss_deg": full["start_loss_deg"]},
             "cross_validation": {
-                "scheme": "leave one trial out",
-                "folds": [{"held_out": f["held_out"], "weights": f["fit"]["weights"],
+                "scheme": folds[0]["scheme"],
+                "folds": [{"held_out": f["held_out"][0] if len(f["held_out"]) == 1 else f["held_out"],
+                           "weights": f["fit"]["weights"],
                            "in_sample_loss_deg": f["fit"]["loss_deg"],
-                           "held_out_errors": table["calibrated held-out"][f["held_out"]]}
+                           "held_out_errors": table["calibrated held-out"][f["held_out"][0]]}
                           for f in folds],
                 "mean_held_out_segment_rmse_deg": float(np.mean([v["mean_segment_rmse_deg"]
                                                                  for v in table["calibrated held-out"].values()]))},

@@ -105,11 +105,11 @@ class MappedNLP:
         jac_nz, jac_r, jac_c, hess_nz, hess_r, hess_c, grad_nz, grad_r = [], [], [], [], [], [], [], []
         base_j = base_h = base_g = 0
         for stage, fns, idx, W, C, n in self.parts:
-            inst = np.arange(n)
             # global row of each local row of each instance (instance-major within a block)
-            starts = np.array([slices[b].start for b in stage.blocks])
-            g_row = starts[fns["row_block"]][:, None] + inst[None, :] * np.array(fns["block_rows"])[fns["row_block"]][:, None] \
-                + fns["row_in_block"][:, None]  # (m_all, n)
+            block = fns["row_block"]
+            start = np.array([slices[b].start for b in stage.blocks])[block]
+            size = np.array(fns["block_rows"])[block]
+            g_row = (start + fns["row_in_block"])[:, None] + size[:, None] * np.arange(n)[None, :]  # (m_all, n)
             lam = ca.reshape(lam_g[g_row.ravel(order="F").tolist()], g_row.shape[0], n)
             lr, lc = fns["jac_sp"].get_triplet()
             nnz = len(lr)

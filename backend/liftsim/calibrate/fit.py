@@ -11,9 +11,10 @@ Outer loss: the mean over the fitted trials of the mean segment-angle RMSE (meas
 degrees). A trial whose inner solve fails (no convergence after every guess, or limits not
 held) counts FAIL_LOSS_DEG, so the optimiser moves away from such weights; the fit reports it
 by name, per evaluation and in total (`failures`), never folded silently into the loss.
-Outer optimiser: Nelder–Mead (scipy) on the log10-weights, bounded. The loss is the value of
-a bilevel problem whose inner solution jumps where the active constraints change, where
-constraint generation adds check times, and where a warm start lands in another local minimum; its gradient (by implicit differentiation of the inner KKT system) exists only
+Outer optimiser: Nelder–Mead (scipy) on the log10-weights, bounded. The loss is the value of a
+bilevel problem whose inner solution jumps where the active constraints change, where
+constraint generation adds check times, and where a warm start lands in another local minimum;
+its gradient (by implicit differentiation of the inner KKT system) exists only
 piecewise. A simplex method needs no gradient and, with 3 parameters, a few tens of
 inner solves per trial (each warm-started from that trial's previous solution: liftsim.
 calibrate.inner). A loss evaluation solves its trials in `workers` processes

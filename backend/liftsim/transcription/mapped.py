@@ -68,9 +68,18 @@ def stage_functions(stage: Stage) -> dict:
     return out
 
 
-def _gather(n_out: int, n_src: int, dest: np.ndarray, src: np.ndarray) -> ca.DM:
-    """The constant 0/1 matrix that sums source nonzeros into destination nonzeros."""
-    return ca.DM(ca.Sparsity.triplet(n_out, n_src, dest.tolist(), src.tolist()), 1.0)
+def _gather(n_out: int, dest: np.ndarray) -> ca.DM:
+    """The constant 0/1 matrix that adds source nonzero j into destination dest[j] (one entry per
+    column, so its compressed-column form is written down directly)."""
+    return ca.DM(ca.Sparsity(n_out, len(dest), np.arange(len(dest) + 1).tolist(), np.asarray(dest).tolist()), 1.0)
+
+
+def _pattern(n_row: int, n_col: int, rows: np.ndarray, cols: np.ndarray) -> tuple[ca.Sparsity, np.ndarray]:
+    """The sparsity of entries (rows[k], cols[k]) (duplicates merged) and the nonzero of each k."""
+    uniq, mapping = np.unique(cols.astype(np.int64) * n_row + rows, return_inverse=True)  # column-major order
+    col = uniq // n_row
+    colind = np.searchsorted(col, np.arange(n_col + 1))
+    return ca.Sparsity(n_row, n_col, colind.tolist(), (uniq % n_row).tolist()), mapping
 
 
 class MappedNLP:
@@ -133,8 +142,7 @@ class MappedNLP:
         src = np.concatenate([np.flatnonzero(k) + b for _, k, b in hess_nz])
         hess = _assemble(nx, nx, np.concatenate(hess_r), np.concatenate(hess_c), ca.vertcat(*[h for h, _, _ in hess_nz]),
                          base_h, src)
-        gr = np.concatenate(grad_r)
-        grad = ca.densify(ca.mtimes(_gather(nx, base_g, gr, np.arange(base_g)), ca.vertcat(*grad_nz)))
+        grad = ca.densify(ca.mtimes(_gather(nx, np.concatenate(grad_r)), ca.vertcat(*grad_nz)))
         return {"grad_f": ca.Function("nlp_grad_f", [x, P], [self.f, grad], ["x", "p"], ["f", "grad_f_x"]),
                 "jac_g": ca.Function("nlp_jac_g", [x, P], [g, jac], ["x", "p"], ["g", "jac_g_x"]),
                 "hess_lag": ca.Function("nlp_hess_l", [x, P, lam_f, lam_g], [hess],
@@ -143,7 +151,9 @@ class MappedNLP:
 
 def _assemble(n_row: int, n_col: int, rows: np.ndarray, cols: np.ndarray, nz: ca.MX, n_src: int,
               src: np.ndarray | None) -> ca.MX:
-    """The sparse matrix whose entries (rows[k], cols[k]) sum the source nonzeros nz[src[k]]."""
-    sp, mapping = ca.Sparsity.triplet(n_row, n_col, rows.tolist(), cols.tolist(), True)
-    src = np.arange(len(rows)) if src is None else src
-    return ca.MX(sp, ca.mtimes(_gather(sp.nnz(), n_src, np.asarray(mapping, dtype=int), src), nz))
+    """The sparse matrix whose entries (rows[k], cols[k]) sum the source nonzeros nz[src[k]]
+    (src: all n_src of them, in order, when None)."""
+    sp, mapping = _pattern(n_row, n_col, rows, cols)
+    if src is not None:  # sources not kept (the Hessian's lower triangle) add nowhere: drop them first
+        nz = nz[src.tolist()]
+    return ca.MX(sp, ca.mtimes(_gather(sp.nnz(), mapping), nz))

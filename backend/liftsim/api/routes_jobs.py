@@ -33,7 +33,9 @@ def check_reachable(task: Task) -> JSONResponse | None:
     try:
         check_reach(task)
     except TaskUnreachable as exc:
-        return validation_problem([{"field": exc.field, "message": str(exc)}], detail=f"{exc.field} is out of reach: {exc}")
+        return validation_problem([{"field": f, "message": str(exc)} for f in exc.fields],
+                                  detail=f"{exc.field} is out of reach: {exc}" if exc.field in ("start", "end")
+                                  else f"{exc.field}: {exc}")
     return None
 
 

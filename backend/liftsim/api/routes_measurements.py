@@ -11,7 +11,7 @@ import uuid
 from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Query, Request
-from pydantic import BaseModel, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from sqlalchemy import func, select
 
 from liftsim.api.deps import OwnerDep, ReadDB, SettingsDep
@@ -162,16 +162,27 @@ def read_measurement_data(measurement_id: str, owner: OwnerDep, session: ReadDB)
     return _get(session, measurement_id, owner).data
 
 
+class TaskOptions(BaseModel):
+    """Optional body of POST /measurements/{id}/task (measure/task.py, extract_task)."""
+
+    model_config = ConfigDict(extra="forbid")
+    postures: list[Literal["start", "end"]] = Field(
+        default_factory=list, max_length=2, description="the ends whose recorded joint angles go into the task's postures")
+    body: Literal["scaled", "recording"] = Field(
+        "scaled", description='"recording": the subject carries the recording\'s segment lengths (subject.segments_m)')
+
+
 @router.post("/measurements/{measurement_id}/task", summary="The LiftSim task of the measured lift phase",
              responses={200: {"description": "{task, lift_phase, start_posture_deg, end_posture_deg}"},
                         **problem_responses(401, 404, 422)})
-def measurement_task(measurement_id: str, owner: OwnerDep, session: ReadDB):
+def measurement_task(measurement_id: str, owner: OwnerDep, session: ReadDB, options: TaskOptions | None = None):
     m = MeasuredLift.model_validate(_get(session, measurement_id, owner).data)
     try:
-        return extraction_summary(m)
+        return extraction_summary(m, **(options.model_dump() if options else {}))
     except ValueError as exc:
         msg = str(exc)
-        field = "box" if msg.startswith("box.") else "box_com" if "never rises" in msg else "points"
+        field = ("box" if msg.startswith("box.") else "subject" if msg.startswith("subject.")
+                 else "box_com" if "never rises" in msg else "points")
         return validation_problem([{"field": field, "message": msg[:500]}])
 
 

@@ -9,6 +9,13 @@ Lift-off and placement come from the box centre's trace (else the wrist's):
 The task's start and end are the measured wrist centre at those samples, in the ankle frame
 (origin: the ankle centre averaged over the lift phase; +x forward, +y up). The subject is a
 `ScaledSubject` (problem/task.py) from stature and mass where both are known, else "seed".
+
+Options of `extract_task` (the body of `POST /measurements/{id}/task`):
+- `postures=("start", "end")`: the recorded joint angles at lift-off and/or placement become the
+  task's `postures` (all five joints, rounded to 0.1°);
+- `body="recording"`: the subject's `segments_m` are the recording's own segment lengths, the
+  mean joint-centre distances over the lift phase (`segment_lengths_m`; needs `points`, stature
+  and mass).
 """
 
 from __future__ import annotations
@@ -75,8 +82,31 @@ def subject_of(m: MeasuredLift) -> Any:
     return "seed"
 
 
-def extract_task(m: MeasuredLift, phase: LiftPhase | None = None, **overrides: Any) -> dict[str, Any]:
-    """The LiftSim task (plain JSON, validated) for the measured lift's lift phase."""
+_SEGMENT_ENDS = {"shank": ("ankle", "knee"), "thigh": ("knee", "hip"), "trunk": ("hip", "shoulder"),
+                  "upper_arm": ("shoulder", "elbow"), "forearm": ("elbow", "wrist")}
+
+
+def segment_lengths_m(m: MeasuredLift, phase: LiftPhase) -> dict[str, float]:
+    """Mean joint-centre distance of each chain segment over the lift phase, m."""
+    if m.points is None:
+        raise ValueError("points are needed for the recording's segment lengths (body \"recording\")")
+    w = phase.window
+    return {s: round(float(np.mean(np.hypot(*(np.asarray(m.points[b], dtype=float)[w]
+                                             - np.asarray(m.points[a], dtype=float)[w]).T))), 4)
+            for s, (a, b) in _SEGMENT_ENDS.items()}
+
+
+def recorded_postures(m: MeasuredLift, phase: LiftPhase, ends: tuple[str, ...]) -> dict[str, dict[str, float]]:
+    """The recorded joint angles (deg, 0.1° steps) at lift-off ("start") and placement ("end")."""
+    q = np.degrees(joint_angles_rad(m))
+    rows = {"start": phase.i_start, "end": phase.i_end}
+    return {e: {j: round(float(q[rows[e], i]), 1) for i, j in enumerate(JOINTS)} for e in ends}
+
+
+def extract_task(m: MeasuredLift, phase: LiftPhase | None = None, *, postures: tuple[str, ...] = (),
+                 body: str = "scaled", **overrides: Any) -> dict[str, Any]:
+    """The LiftSim task (plain JSON, validated) for the measured lift's lift phase; `postures`
+    and `body` as in the module docstring."""
     phase = phase or lift_phase(m)
     if m.box is None or m.box.depth_m is None or m.box.height_m is None:
         raise ValueError("box.mass_kg, box.depth_m and box.height_m are needed for a task")
@@ -90,12 +120,19 @@ def extract_task(m: MeasuredLift, phase: LiftPhase | None = None, **overrides: A
         "duration": round(phase.duration_s, 4),
         "subject": subject_of(m),
     }
+    if postures:
+        task["postures"] = recorded_postures(m, phase, tuple(postures))
+    if body == "recording":
+        if not isinstance(task["subject"], dict):
+            raise ValueError("subject.stature_m and subject.mass_kg are needed to scale a recording's body")
+        task["subject"] = {**task["subject"], "segments_m": segment_lengths_m(m, phase)}
     task.update(overrides)
     return normalise_task(task)
 
 
-def extraction_summary(m: MeasuredLift, phase: LiftPhase | None = None) -> dict[str, Any]:
-    """Lift phase, start/end posture (q, degrees) and the task, for reports and the API."""
+def extraction_summary(m: MeasuredLift, phase: LiftPhase | None = None, **options: Any) -> dict[str, Any]:
+    """Lift phase, start/end posture (q, degrees) and the task (extract_task `options`), for
+    reports and the API."""
     phase = phase or lift_phase(m)
     q = np.degrees(joint_angles_rad(m))
     return {
@@ -103,5 +140,5 @@ def extraction_summary(m: MeasuredLift, phase: LiftPhase | None = None) -> dict[
                        "i_start": phase.i_start, "i_end": phase.i_end, "traced": phase.traced},
         "start_posture_deg": {j: float(q[phase.i_start, i]) for i, j in enumerate(JOINTS)},
         "end_posture_deg": {j: float(q[phase.i_end, i]) for i, j in enumerate(JOINTS)},
-        "task": extract_task(m, phase),
+        "task": extract_task(m, phase, **options),
     }

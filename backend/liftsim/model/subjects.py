@@ -16,6 +16,9 @@ Model mapping (all tables)
   their mass (2 × foot fraction, 2.74 % de Leva, 2.9 % Winter) is left out, so
   Σ model.bodies = mass_kg · (1 − feet fraction). `scaled_mass_accounting` reports it.
 - Inertia about the COM for sagittal-plane rotation = mass · (r · length)².
+- Measured lengths (`segments_m`, any of the five chain segments) replace the stature-scaled
+  ones; COM and r stay the table's fractions, now of the measured length; masses stay fractions
+  of the body mass.
 - Heel, toe and ankle height: `body.foot_geometry(stature)` (Winter Fig. 4.1), the same helper
   the seed body uses. Ranges of motion: the seed body's (AAOS) here; a task applies its own set
   (`ranges`, body.RANGE_SETS) through problem.task.task_body. Torque limits: the engine's
@@ -102,18 +105,20 @@ def _segment(name, length, mass, com, r_frac, bilateral=True) -> Segment:
     return Segment(name, float(length), k * mass, float(com), k * mass * (r_frac * length) ** 2)
 
 
-def _de_leva(stature_m: float, mass_kg: float) -> list[Segment]:
+def _de_leva(stature_m: float, mass_kg: float, lengths_m: dict | None = None) -> list[Segment]:
     scale = stature_m * 1000.0 / DE_LEVA_1996_STATURE_MM
+    lengths_m = lengths_m or {}
     segs = {}
     for name in ("head", "trunk", "upper_arm", "thigh", "shank"):
         L_mm, mf, cf, rf = DE_LEVA_1996_MALE[name]
-        L = L_mm * scale / 1000.0
+        L = float(lengths_m.get(name, L_mm * scale / 1000.0))
         com = L * (1.0 - cf) if name in _FROM_FAR_END["de_leva_1996"] else L * cf
         segs[name] = _segment(name, L, mf * mass_kg, com, rf)
     # forearm + hand (one limb), hand COM beyond the wrist along the forearm axis
     Lf_mm, mff, cff, rff = DE_LEVA_1996_MALE["forearm"]
     Lh_mm, mfh, cfh, rfh = DE_LEVA_1996_MALE["hand"]
-    Lf, Lh = Lf_mm * scale / 1000.0, Lh_mm * scale / 1000.0
+    # a measured forearm keeps the stature-scaled hand (the wrist is the last joint centre)
+    Lf, Lh = float(lengths_m.get("forearm", Lf_mm * scale / 1000.0)), Lh_mm * scale / 1000.0
     mf_kg, mh_kg = mff * mass_kg, mfh * mass_kg
     cf_m, ch_m = cff * Lf, Lf + cfh * Lh
     m1 = mf_kg + mh_kg
@@ -124,11 +129,11 @@ def _de_leva(stature_m: float, mass_kg: float) -> list[Segment]:
     return [segs[b] for b in BODIES]
 
 
-def _winter(stature_m: float, mass_kg: float) -> list[Segment]:
+def _winter(stature_m: float, mass_kg: float, lengths_m: dict | None = None) -> list[Segment]:
     segs = []
     for name in BODIES:
         lf, mf, cf, rf = WINTER_2009[name]
-        L = lf * stature_m
+        L = float((lengths_m or {}).get(name, lf * stature_m))
         com = L * (1.0 - cf) if name in _FROM_FAR_END["winter_2009"] else L * cf
         segs.append(_segment(name, L, mf * mass_kg, com, rf))
     return segs
@@ -156,7 +161,9 @@ def _scaled(s: dict) -> BodyModel:
     if not (stature > 0 and mass > 0):
         raise ValueError("subject.stature_m and subject.mass_kg must be positive")
     build = {"de_leva_1996": _de_leva, "winter_2009": _winter}[table]
-    segs = tuple(build(stature, mass))
+    # measured lengths (subject.segments_m) replace the scaled ones; the COM and radius-of-gyration
+    # fractions then apply to the measured length, masses stay fractions of mass_kg
+    segs = tuple(build(stature, mass, s.get("segments_m")))
     heel_x, toe_x, ankle_h = foot_geometry(stature)
     # strength follows the person's body mass (feet included), as body.strength_scaled_limits
     # does for the seed's Table 3 body

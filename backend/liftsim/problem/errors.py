@@ -6,12 +6,14 @@ from __future__ import annotations
 class TaskUnreachable(ValueError):
     """A wrist target the arm chain cannot reach; raised before any solve.
 
-    `field` names the task field ("start" or "end"); the message names the point and its
-    distance against the reach."""
+    `field` names the task field ("start", "end", or e.g. "postures.start.knee"); `fields`
+    every field involved when several disagree (it starts with `field`); the message names the
+    point and its distance against the reach."""
 
-    def __init__(self, field: str, message: str):
+    def __init__(self, field: str, message: str, fields: tuple[str, ...] = ()):
         super().__init__(message)
         self.field = field
+        self.fields = fields or (field,)
         self.message = message
 
 

@@ -3,6 +3,7 @@
 Conservative by construction (it never refuses a feasible task): a target is refused only if
 it lies farther from the ankle than the fully stretched chain (shank + thigh + trunk + upper
 arm + forearm), or if the box held there would sit below the floor (y = −ankle_height).
+Observed postures (task `postures`) are checked after the targets (problem/postures.py).
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import math
 
 from liftsim.model.body import BodyModel
 from liftsim.problem.errors import TaskUnreachable
+from liftsim.problem.postures import check_postures
 from liftsim.problem.task import Task, parse_task, task_body
 
 CHAIN = ("shank", "thigh", "trunk", "upper_arm", "forearm")
@@ -42,3 +44,4 @@ def check_reach(task: Task | dict, body: BodyModel | None = None) -> None:
                 f"{field} wrist target ({pt.x:.3f}, {pt.y:.3f}) m puts the box bottom at y = "
                 f"{bottom:.3f} m, below the floor at y = {floor_y:.3f} m",
             )
+    check_postures(task, body)

@@ -16,6 +16,7 @@ import numpy as np
 from liftsim.model.body import BodyModel, body_param_vector, ranges_rad, torque_limits
 from liftsim.problem.constraints import task_param_vector
 from liftsim.problem.objectives import ObjectiveSpec, objective_spec
+from liftsim.problem.postures import posture_bounds_rad
 from liftsim.problem.task import Task, parse_task, task_body
 
 
@@ -30,6 +31,16 @@ class ResolvedTask:
     rom_hi: np.ndarray
     p_body: np.ndarray  # body_param_vector(body)
     P: np.ndarray  # the NLP parameters (problem.constraints.PARAM_INDEX)
+    # q(0) and q(T) bounds, rad: the ranges narrowed by the task's observed postures
+    q_start_lo: np.ndarray | None = None
+    q_start_hi: np.ndarray | None = None
+    q_end_lo: np.ndarray | None = None
+    q_end_hi: np.ndarray | None = None
+
+    def end_bounds(self, which: str) -> tuple[np.ndarray, np.ndarray]:
+        """(lo, hi) of q at "start" (t = 0) or "end" (t = T), rad."""
+        lo, hi = (self.q_start_lo, self.q_start_hi) if which == "start" else (self.q_end_lo, self.q_end_hi)
+        return (self.rom_lo if lo is None else lo), (self.rom_hi if hi is None else hi)
 
     @property
     def torque_scale(self) -> np.ndarray:
@@ -47,5 +58,7 @@ def resolve(task: dict[str, Any] | Task) -> ResolvedTask:
     spec = objective_spec(task.objective)
     lo_t, hi_t = torque_limits(body)
     lo_q, hi_q = ranges_rad(body)
+    (s_lo, s_hi), (e_lo, e_hi) = (posture_bounds_rad(task, lo_q, hi_q, w) for w in ("start", "end"))
     return ResolvedTask(task=task, body=body, spec=spec, torque_lo=lo_t, torque_hi=hi_t, rom_lo=lo_q, rom_hi=hi_q,
-                        p_body=body_param_vector(body), P=task_param_vector(task, body, spec.weights))
+                        p_body=body_param_vector(body), P=task_param_vector(task, body, spec.weights),
+                        q_start_lo=s_lo, q_start_hi=s_hi, q_end_lo=e_lo, q_end_hi=e_hi)

@@ -42,12 +42,21 @@ class SegmentSpec(_Strict):
     inertia: Positive
 
 
+ChainSegment = Literal["shank", "thigh", "trunk", "upper_arm", "forearm"]
+JointName = Literal["ankle", "knee", "hip", "shoulder", "elbow"]
+
+
 class ScaledSubject(_Strict):
     """A person scaled from stature and body mass by a published segment table."""
 
     stature_m: Annotated[float, Field(ge=1.2, le=2.2, allow_inf_nan=False)]
     mass_kg: Annotated[float, Field(ge=30, le=160, allow_inf_nan=False)]
     table: Literal["de_leva_1996", "winter_2009"] = "de_leva_1996"
+    # a body measured rather than scaled: 0.1-1.0 m spans the chain segments of adults from
+    # 1.2 to 2.2 m stature (de Leva 1996 lengths × stature ratio, with a margin)
+    segments_m: dict[ChainSegment, Annotated[float, Field(ge=0.1, le=1.0, allow_inf_nan=False)]] | None = Field(
+        None, description=("Measured segment lengths (m) overriding the table's; masses stay scaled from mass_kg, "
+                           "COM positions and radii of gyration are the table's fractions of the given length."))
 
 
 class ExplicitSubject(_Strict):
@@ -126,6 +135,20 @@ class Ergonomics(_Strict):
     asymmetry_deg: Annotated[float, Field(ge=0, le=180, allow_inf_nan=False)] = 0.0
 
 
+# joint angles in the result's convention (docs/contract.md, Conventions), degrees
+PostureAngle = Annotated[float, Field(ge=-180, le=180, allow_inf_nan=False, description="deg, flexion positive")]
+
+
+class Postures(_Strict):
+    """Observed joint angles the motion passes through at t = 0 (`start`) and t = duration (`end`),
+    each within `tolerance_deg`; any subset of the five joints at either end."""
+
+    start: dict[JointName, PostureAngle] = Field(default_factory=dict)
+    end: dict[JointName, PostureAngle] = Field(default_factory=dict)
+    # at least a hundredth of a degree, so that the bound is not an equality Ipopt must hit exactly
+    tolerance_deg: Annotated[float, Field(ge=0.01, le=30, allow_inf_nan=False)] = 1.0
+
+
 PresetName = Literal["default", "seed"]
 RangeSetName = Literal["lifting", "aaos"]
 
@@ -164,6 +187,9 @@ class Task(_Strict):
         'Lifting technique at lift-off (t = 0), by the Stoop-Squat-Index (Schmid 2022, Arch '
         'Physiother 12:8; 0 full squat, 100 full stoop): "free" (the objective decides), '
         '"squat" (index at most 30) or "stoop" (index at least 90). docs/engine.md, "Technique".'))
+    postures: Postures | None = Field(None, description=(
+        'Observed postures, {"start": {joint: deg}, "end": {...}, "tolerance_deg": 1}: hard constraints at '
+        't = 0 and t = duration (docs/engine.md, "Observed postures"). `technique` stays beside it.'))
     transcription: Transcription = Field(default_factory=PaperTranscription)
     ergonomics: Ergonomics = Field(default_factory=Ergonomics)
 

@@ -85,9 +85,10 @@ class Collocation(Transcription):
         lb = np.concatenate([lo_q, -big, -big * 10, lo_t])
         ub = np.concatenate([hi_q, big, big * 10, hi_t])
         lbx, ubx = np.r_[np.tile(lb, N), np.tile(lo_t, N - 1)], np.r_[np.tile(ub, N), np.tile(hi_t, N - 1)]
-        for k in (0, N - 1):  # zero end velocities
+        for k, which in ((0, "start"), (N - 1, "end")):  # zero end velocities; observed postures
             lbx[NV * k + 5: NV * k + 10] = 0.0
             ubx[NV * k + 5: NV * k + 10] = 0.0
+            lbx[NV * k: NV * k + 5], ubx[NV * k: NV * k + 5] = rt.end_bounds(which)
         return lbx, ubx
 
     def initial_guess(self, rt):

@@ -226,7 +226,7 @@ def ik_posture(P: np.ndarray, which: str, rom: tuple[np.ndarray, np.ndarray], no
 
 def ik_pairs_lazy(rt):
     """(q_start, q_end) for each nominal pair in NOMINAL_PAIRS_DEG, lazily (fallback postures
-    computed only when asked for)."""
-    rom = (rt.rom_lo, rt.rom_hi)
+    computed only when asked for); the IK keeps observed postures' joints at their given angles
+    (their bounds, rt.end_bounds)."""
     for a, b in NOMINAL_PAIRS_DEG:
-        yield ik_posture(rt.P, "start", rom, a), ik_posture(rt.P, "end", rom, b)
+        yield ik_posture(rt.P, "start", rt.end_bounds("start"), a), ik_posture(rt.P, "end", rt.end_bounds("end"), b)

@@ -216,8 +216,12 @@ class Paper(Transcription):
                       options=SLOT_WARM_START_OPTIONS if n_slots else None, t0=t0)
 
     def variable_bounds(self, rt):
-        return (np.r_[np.tile(rt.rom_lo, N_CONTROL), np.tile(rt.torque_lo, N_SEQUENCES)],
-                np.r_[np.tile(rt.rom_hi, N_CONTROL), np.tile(rt.torque_hi, N_SEQUENCES)])
+        lbx = np.r_[np.tile(rt.rom_lo, N_CONTROL), np.tile(rt.torque_lo, N_SEQUENCES)]
+        ubx = np.r_[np.tile(rt.rom_hi, N_CONTROL), np.tile(rt.torque_hi, N_SEQUENCES)]
+        # the first and last control points are q(0) and q(T): observed postures bound them
+        last = slice(5 * (N_CONTROL - 1), 5 * N_CONTROL)
+        (lbx[:5], ubx[:5]), (lbx[last], ubx[last]) = rt.end_bounds("start"), rt.end_bounds("end")
+        return lbx, ubx
 
     def slot_params(self, times_s, P) -> np.ndarray:
         """The 15·n_slots numbers after P for check times `times_s` (s; at most n_slots; unused

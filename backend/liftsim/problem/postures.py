@@ -1,0 +1,111 @@
+"""Observed postures (task `postures`): the bounds they put on q(0) and q(T), and their checks.
+
+A given angle holds within ± `tolerance_deg` at its end of the motion; the transcriptions make
+that a bound on the first and last posture variables (the paper's first and last spline control
+points are q(0) and q(T); collocation's first and last node states), so the compiled solver is
+the same with or without postures. Checked before any solve (CasADi-free, the API runs it):
+- a given angle outside the task's range of motion (`ranges`) is refused, naming
+  `postures.<end>.<joint>` and the range;
+- the given angles and that end's wrist target must both hold on the task's body: the smallest
+  wrist-to-target distance over the free joints (each within its range, the given ones within
+  their tolerance) must be at most REACH_TOLERANCE_M, else the task is refused, naming
+  `postures.<end>` and `<end>` with that distance.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+from scipy.optimize import minimize
+
+from liftsim.model.body import JOINTS, BodyModel, ranges_rad
+from liftsim.problem.errors import TaskUnreachable
+
+# 1 mm: far below the ~2 cm a 1° tolerance lets the wrist move, and far above the optimiser's
+# own accuracy, so a refusal is a real disagreement
+REACH_TOLERANCE_M = 1e-3
+ENDS = ("start", "end")
+_CHAIN = ("shank", "thigh", "trunk", "upper_arm", "forearm")
+
+
+def given_angles_deg(task, which: str) -> dict[str, float]:
+    """The angles the task fixes at `which` ("start" or "end"), degrees ({} without postures)."""
+    postures = getattr(task, "postures", None)
+    return dict(getattr(postures, which)) if postures is not None else {}
+
+
+def posture_bounds_rad(task, rom_lo: np.ndarray, rom_hi: np.ndarray, which: str) -> tuple[np.ndarray, np.ndarray]:
+    """(lo, hi) of q at `which` (rad, JOINTS order): the range of motion, narrowed to the given
+    angle ± tolerance where one is given."""
+    lo, hi = np.array(rom_lo, dtype=float), np.array(rom_hi, dtype=float)
+    given = given_angles_deg(task, which)
+    if given:
+        tol = np.radians(task.postures.tolerance_deg)
+        for j, deg in given.items():
+            i = JOINTS.index(j)
+            q = np.radians(deg)
+            lo[i], hi[i] = max(lo[i], q - tol), min(hi[i], q + tol)
+    return lo, hi
+
+
+def wrist_xy(q: np.ndarray, lengths_m: np.ndarray) -> np.ndarray:
+    """Wrist position (m, ankle frame) of postures q (..., 5) rad: the chain of docs/contract.md,
+    Conventions (φ_shank = 90° − q_ankle, ..., φ_forearm = φ_upper_arm + q_elbow)."""
+    q = np.asarray(q, dtype=float)
+    sh = np.pi / 2 - q[..., 0]
+    th = sh + q[..., 1]
+    tr = th - q[..., 2]
+    ua = tr - np.pi + q[..., 3]
+    phi = np.stack([sh, th, tr, ua, ua + q[..., 4]], axis=-1)
+    return np.stack([(lengths_m * np.cos(phi)).sum(-1), (lengths_m * np.sin(phi)).sum(-1)], axis=-1)
+
+
+def min_wrist_distance_m(target_xy, lo: np.ndarray, hi: np.ndarray, body: BodyModel) -> tuple[float, np.ndarray]:
+    """The smallest distance from the target the wrist reaches with q within [lo, hi], and the
+    posture reaching it: bounded quasi-Newton from a grid of starts over the free joints (three
+    per free joint), so a local minimum far from the global one is not taken for it."""
+    lengths = np.array([body.segment(b).length for b in _CHAIN])
+    target = np.asarray(target_xy, dtype=float)
+
+    def dist2(q):
+        d = wrist_xy(q, lengths) - target
+        return float(d @ d)
+
+    free = [i for i in range(5) if hi[i] - lo[i] > np.radians(5.0)]
+    grids = [np.linspace(lo[i], hi[i], 5)[1:4] if i in free else [(lo[i] + hi[i]) / 2] for i in range(5)]
+    best = (np.inf, None)
+    for q0 in itertools.product(*grids):
+        r = minimize(dist2, np.array(q0), method="L-BFGS-B", bounds=list(zip(lo, hi)))
+        if r.fun < best[0]:
+            best = (float(r.fun), r.x)
+            if best[0] < (REACH_TOLERANCE_M / 10) ** 2:
+                break
+    return float(np.sqrt(best[0])), best[1]
+
+
+def check_postures(task, body: BodyModel) -> None:
+    """Raise TaskUnreachable for a given angle out of range, or given angles the wrist target
+    cannot hold with (fields named as in the task: `postures.start.knee`, `postures.end`)."""
+    lo_rom, hi_rom = ranges_rad(body)
+    for which in ENDS:
+        for j, deg in given_angles_deg(task, which).items():
+            a, b = body.joint_ranges_deg[j]
+            if not a <= deg <= b:
+                raise TaskUnreachable(
+                    f"postures.{which}.{j}",
+                    f"postures.{which}.{j} = {deg:g}° is outside the {j} range of motion [{a:g}°, {b:g}°] "
+                    f"(ranges \"{task.ranges}\")")
+    for which in ENDS:
+        if not given_angles_deg(task, which):
+            continue
+        lo, hi = posture_bounds_rad(task, lo_rom, hi_rom, which)
+        pt = getattr(task, which)
+        dist, _ = min_wrist_distance_m((pt.x, pt.y), lo, hi, body)
+        if dist > REACH_TOLERANCE_M:
+            raise TaskUnreachable(
+                f"postures.{which}",
+                f"postures.{which} and the {which} wrist target ({pt.x:.3f}, {pt.y:.3f}) m cannot both hold on "
+                f"this body: with the given angles (± {task.postures.tolerance_deg:g}°) the wrist comes no "
+                f"closer than {100 * dist:.1f} cm to the target",
+                fields=(f"postures.{which}", which))

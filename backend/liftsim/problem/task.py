@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_serializer, model_validator
 
 from liftsim.model.subjects import body_for_subject
 
@@ -57,6 +57,14 @@ class ScaledSubject(_Strict):
     segments_m: dict[ChainSegment, Annotated[float, Field(ge=0.1, le=1.0, allow_inf_nan=False)]] | None = Field(
         None, description=("Measured segment lengths (m) overriding the table's; masses stay scaled from mass_kg, "
                            "COM positions and radii of gyration are the table's fractions of the given length."))
+
+    @model_serializer(mode="wrap")
+    def _without_unset_lengths(self, handler):
+        # a scaled subject without measured lengths normalises as it did before they existed
+        out = handler(self)
+        if isinstance(out, dict) and out.get("segments_m") is None:
+            out.pop("segments_m", None)
+        return out
 
 
 class ExplicitSubject(_Strict):

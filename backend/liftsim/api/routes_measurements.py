@@ -23,7 +23,7 @@ from liftsim.api.routes_analysis import _result_or_404
 from liftsim.measure.compare import compare_lift
 from liftsim.measure.format import MeasuredLift
 from liftsim.measure.importers import read_any
-from liftsim.measure.task import extraction_summary, lift_phase
+from liftsim.measure.task import extract_task, extraction_summary, lift_phase
 
 router = APIRouter(tags=["measurements"])
 SourceFormat = Literal["json", "csv", "trc", "mot", "sto", "c3d"]
@@ -195,6 +195,29 @@ def compare_measurement(measurement_id: str, owner: OwnerDep, session: ReadDB,
     result = _result_or_404(session, job_id, owner)
     try:
         out = compare_lift(result, m)
+    except ValueError as exc:
+        return validation_problem([{"field": "measurement", "message": str(exc)[:500]}])
+    out["job_id"], out["measurement_id"] = job_id, measurement_id
+    return out
+
+
+@router.get("/measurements/{measurement_id}/feasibility",
+            summary="Which of the model's constraints the measured lift breaks, and its objective terms",
+            responses={200: {"description": "broken constraints (what, by how much, when) of the recorded motion on "
+                                            "the task's body; objective terms on the recording and the prediction"},
+                       **problem_responses(401, 404, 422)})
+def measurement_feasibility(
+        measurement_id: str, owner: OwnerDep, session: ReadDB,
+        job_id: Annotated[str | None, Query(max_length=36, description="a succeeded job of yours: its task's body, "
+                                                                       "and its prediction's objective terms")] = None):
+    m = MeasuredLift.model_validate(_get(session, measurement_id, owner).data)
+    result = _result_or_404(session, job_id, owner) if job_id else None
+    # measure/feasibility evaluates the NLP's own constraint functions, so it loads CasADi: only here
+    from liftsim.measure.feasibility import feasibility_report
+
+    try:
+        task = result["task"] if result else extract_task(m)
+        out = feasibility_report(m, task, prediction=result)
     except ValueError as exc:
         return validation_problem([{"field": "measurement", "message": str(exc)[:500]}])
     out["job_id"], out["measurement_id"] = job_id, measurement_id

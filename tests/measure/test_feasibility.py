@@ -1,0 +1,113 @@
+"""Where a recording breaks the model (measure/feasibility.py), and the task options of a measured
+lift: its recorded postures and its own segment lengths (measure/task.py)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _data import millard  # noqa: E402
+
+from liftsim.measure import MeasuredLift  # noqa: E402
+from liftsim.measure.feasibility import feasibility_report, objective_terms  # noqa: E402
+from liftsim.measure.motion import joint_angles_rad, measured_result  # noqa: E402
+from liftsim.measure.task import extract_task, extraction_summary, lift_phase, segment_lengths_m  # noqa: E402
+from liftsim.model.body import JOINTS  # noqa: E402
+from liftsim.model.newton_euler import link_kinematics  # noqa: E402
+from liftsim.problem.task import task_body  # noqa: E402
+
+TASK = {"box": {"depth": 0.2, "height": 0.2, "mass": 5.0}, "start": {"x": 0.4, "y": 0.3}, "end": {"x": 0.4, "y": 0.9},
+        "duration": 1.0, "subject": {"stature_m": 1.70, "mass_kg": 65.0}}
+PAD_S, LIFT_S = 0.3, 1.0
+
+
+def _recording(q_deg_of_t) -> MeasuredLift:
+    """A lift drawn on the task's own body: joint centres from the model's kinematics of q(t), the
+    box at the wrist, at rest for PAD_S before and after a LIFT_S-long lift."""
+    t = np.arange(0.0, LIFT_S + 2 * PAD_S + 1e-9, 0.01)
+    q = np.radians(np.array([q_deg_of_t(x) for x in t]))
+    pts = link_kinematics(q, np.zeros_like(q), np.zeros_like(q), task_body(TASK))["joint_pos"]  # (n, 6, 2)
+    names = ("ankle", "knee", "hip", "shoulder", "elbow", "wrist")
+    return MeasuredLift.model_validate({
+        "t_s": t.tolist(), "points": {k: pts[:, i].tolist() for i, k in enumerate(names)},
+        "box_com": pts[:, 5].tolist(), "subject": {"stature_m": 1.70, "mass_kg": 65.0},
+        "box": {"mass_kg": 5.0, "depth_m": 0.2, "height_m": 0.2}})
+
+
+Q_START, Q_END = np.array([15.0, 60.0, 60.0, 30.0, 20.0]), np.array([0.0, 5.0, 5.0, 60.0, 60.0])
+T_BREAK_S, SIGMA_S = PAD_S + 0.8, 0.08  # when the knee is pushed through its range, and how sharply
+
+
+def _smooth(t):
+    s = np.clip((t - PAD_S) / LIFT_S, 0.0, 1.0)
+    return Q_START + (Q_END - Q_START) * (s * s * (3 - 2 * s))
+
+
+def _broken_knee(t):
+    """The smooth lift with the knee bent back to −10° at T_BREAK_S: 10° past the "lifting"
+    range's 0° (a Gaussian dip, slow enough to pass the recording's 6 Hz filter)."""
+    q = _smooth(t).copy()
+    q[1] -= (_smooth(T_BREAK_S)[1] + 10.0) * np.exp(-0.5 * ((t - T_BREAK_S) / SIGMA_S) ** 2)
+    return q
+
+
+def _rom_rows(report):
+    return [r for r in report["broken"] if r["constraint"] == "range_of_motion"]
+
+
+def test_a_knee_bent_10_degrees_past_its_range_is_reported_with_size_and_time():
+    m = _recording(_broken_knee)
+    ph = lift_phase(m)
+    report = feasibility_report(m, TASK, ph)
+    rows = _rom_rows(report)
+    assert [r["what"] for r in rows] == ["knee"], report["broken"]
+    knee = rows[0]
+    assert knee["limit"] == [0.0, 150.0] and knee["unit"] == "deg"
+    assert knee["max_violation"] == pytest.approx(10.0, abs=1.0)
+    assert report["lift_phase"]["t_start_s"] + knee["t_s"] == pytest.approx(T_BREAK_S, abs=0.03)
+    # broken over the part of the dip below 0°, and nowhere else
+    assert T_BREAK_S - 3 * SIGMA_S < report["lift_phase"]["t_start_s"] + knee["broken_from_s"] < T_BREAK_S
+    assert T_BREAK_S < report["lift_phase"]["t_start_s"] + knee["broken_to_s"] < T_BREAK_S + 3 * SIGMA_S
+    assert not report["feasible"]
+    # the same lift without the dip breaks no range: the check can come out clean
+    assert _rom_rows(feasibility_report(_recording(_smooth), TASK)) == []
+
+
+def test_objective_terms_of_a_held_posture_are_its_static_torques():
+    """Still: q̈ = 0, torques are gravity's, so (10/T)∫(τ/s)² dt = 10 (τ/s)² per term."""
+    from liftsim.model.body import torque_limits
+    from liftsim.model.newton_euler import inverse_dynamics_ne
+
+    q = np.radians(Q_START)
+    still = _recording(lambda t: Q_START)
+    tau = inverse_dynamics_ne(q, np.zeros(5), np.zeros(5), task_body(TASK), TASK["box"]["mass"])
+    lo, hi = torque_limits(task_body(TASK))
+    s = np.maximum(np.abs(lo), np.abs(hi))
+    terms = objective_terms(measured_result(still, TASK), TASK)["terms"]
+    assert set(terms) == {"ankle_torque", "dynamic_effort", "joint_acceleration", "neutral_posture"}
+    assert terms["ankle_torque"] == pytest.approx(10 * (tau[0] / s[0]) ** 2, rel=1e-6)
+    assert terms["dynamic_effort"] == pytest.approx(10 * np.sum((tau / s) ** 2), rel=1e-6)
+    assert terms["joint_acceleration"] == pytest.approx(0.0, abs=1e-9)
+    assert terms["neutral_posture"] == pytest.approx(10 * np.sum(q ** 2), rel=1e-6)
+
+
+def test_recorded_postures_and_body_of_a_millard_trial():
+    m = millard(1)
+    ph = lift_phase(m)
+    task = extract_task(m, ph, postures=("start", "end"), body="recording")
+    q = np.degrees(joint_angles_rad(m))
+    for end, i in (("start", ph.i_start), ("end", ph.i_end)):
+        assert task["postures"][end] == pytest.approx({j: q[i, k] for k, j in enumerate(JOINTS)}, abs=0.05)
+    lengths = task["subject"]["segments_m"]
+    p = {k: np.asarray(v)[ph.window] for k, v in m.points.items()}
+    assert lengths["thigh"] == pytest.approx(np.mean(np.linalg.norm(p["hip"] - p["knee"], axis=1)), abs=1e-4)
+    assert lengths == segment_lengths_m(m, ph)
+    assert task_body(task).segment("trunk").length == lengths["trunk"]
+    # without options: today's task
+    assert extraction_summary(m)["task"] == extract_task(m) and "segments_m" not in extract_task(m)["subject"]
+    only_start = extract_task(m, ph, postures=("start",))
+    assert set(only_start["postures"]["start"]) == set(JOINTS) and only_start["postures"]["end"] == {}

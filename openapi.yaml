@@ -1134,6 +1134,14 @@ paths:
         schema:
           type: string
           title: Measurement Id
+      requestBody:
+        content:
+          application/json:
+            schema:
+              anyOf:
+              - $ref: '#/components/schemas/TaskOptions'
+              - type: 'null'
+              title: Options
       responses:
         '200':
           description: '{task, lift_phase, start_posture_deg, end_posture_deg}'
@@ -1186,6 +1194,54 @@ paths:
         '200':
           description: per-angle RMSE, correlation, start/end errors; COP vs TMA; the measured lift's
             verdicts
+          content:
+            application/json:
+              schema: {}
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Content (errors[] names each bad field)
+          content: *id001
+  /api/v1/measurements/{measurement_id}/feasibility:
+    get:
+      tags:
+      - measurements
+      summary: Which of the model's constraints the measured lift breaks, and its objective terms
+      operationId: measurement_feasibility_api_v1_measurements__measurement_id__feasibility_get
+      security:
+      - APIKeyHeader: []
+      parameters:
+      - name: measurement_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Measurement Id
+      - name: job_id
+        in: query
+        required: false
+        schema:
+          anyOf:
+          - type: string
+            maxLength: 36
+          - type: 'null'
+          description: 'a succeeded job of yours: its task''s body, and its prediction''s objective terms'
+          title: Job Id
+        description: 'a succeeded job of yours: its task''s body, and its prediction''s objective terms'
+      responses:
+        '200':
+          description: broken constraints (what, by how much, when) of the recorded motion on the task's
+            body; objective terms on the recording and the prediction
           content:
             application/json:
               schema: {}
@@ -1920,6 +1976,51 @@ components:
       - x
       - y
       title: Point
+    Postures:
+      properties:
+        start:
+          additionalProperties:
+            type: number
+            maximum: 180.0
+            minimum: -180.0
+            description: deg, flexion positive
+          propertyNames:
+            enum:
+            - ankle
+            - knee
+            - hip
+            - shoulder
+            - elbow
+          type: object
+          title: Start
+        end:
+          additionalProperties:
+            type: number
+            maximum: 180.0
+            minimum: -180.0
+            description: deg, flexion positive
+          propertyNames:
+            enum:
+            - ankle
+            - knee
+            - hip
+            - shoulder
+            - elbow
+          type: object
+          title: End
+        tolerance_deg:
+          type: number
+          maximum: 30.0
+          minimum: 0.01
+          title: Tolerance Deg
+          default: 1.0
+      additionalProperties: false
+      type: object
+      title: Postures
+      description: 'Observed joint angles the motion passes through at t = 0 (`start`) and t = duration
+        (`end`),
+
+        each within `tolerance_deg`; any subset of the five joints at either end.'
     Result:
       properties:
         task:
@@ -1967,6 +2068,24 @@ components:
           - winter_2009
           title: Table
           default: de_leva_1996
+        segments_m:
+          anyOf:
+          - additionalProperties:
+              type: number
+              maximum: 1.0
+              minimum: 0.1
+            propertyNames:
+              enum:
+              - shank
+              - thigh
+              - trunk
+              - upper_arm
+              - forearm
+            type: object
+          - type: 'null'
+          title: Segments M
+          description: Measured segment lengths (m) overriding the table's; masses stay scaled from mass_kg,
+            COM positions and radii of gyration are the table's fractions of the given length.
       additionalProperties: false
       type: object
       required:
@@ -2123,6 +2242,13 @@ components:
             Arch Physiother 12:8; 0 full squat, 100 full stoop): "free" (the objective decides), "squat"
             (index at most 30) or "stoop" (index at least 90). docs/engine.md, "Technique".'
           default: free
+        postures:
+          anyOf:
+          - $ref: '#/components/schemas/Postures'
+          - type: 'null'
+          description: 'Observed postures, {"start": {joint: deg}, "end": {...}, "tolerance_deg": 1}:
+            hard constraints at t = 0 and t = duration (docs/engine.md, "Observed postures"). `technique`
+            stays beside it.'
         transcription:
           oneOf:
           - $ref: '#/components/schemas/PaperTranscription'
@@ -2143,6 +2269,30 @@ components:
       - end
       - duration
       title: Task
+    TaskOptions:
+      properties:
+        postures:
+          items:
+            type: string
+            enum:
+            - start
+            - end
+          type: array
+          maxItems: 2
+          title: Postures
+          description: the ends whose recorded joint angles go into the task's postures
+        body:
+          type: string
+          enum:
+          - scaled
+          - recording
+          title: Body
+          description: '"recording": the subject carries the recording''s segment lengths (subject.segments_m)'
+          default: scaled
+      additionalProperties: false
+      type: object
+      title: TaskOptions
+      description: Optional body of POST /measurements/{id}/task (measure/task.py, extract_task).
     Trajectory:
       properties:
         t:

@@ -389,6 +389,23 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/v1/measurements/{measurement_id}/feasibility": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /** Which of the model's constraints the measured lift breaks, and its objective terms */
+        get: operations["measurement_feasibility_api_v1_measurements__measurement_id__feasibility_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
 }
 export type webhooks = Record<string, never>;
 export interface components {
@@ -860,6 +877,26 @@ export interface components {
             y: number;
         };
         /**
+         * Postures
+         * @description Observed joint angles the motion passes through at t = 0 (`start`) and t = duration (`end`),
+         *     each within `tolerance_deg`; any subset of the five joints at either end.
+         */
+        Postures: {
+            /** Start */
+            start?: {
+                [key: string]: number;
+            };
+            /** End */
+            end?: {
+                [key: string]: number;
+            };
+            /**
+             * Tolerance Deg
+             * @default 1
+             */
+            tolerance_deg: number;
+        };
+        /**
          * Result
          * @description A solved (or failed) lift; docs/contract.md, "Result".
          */
@@ -894,6 +931,13 @@ export interface components {
              * @enum {string}
              */
             table: "de_leva_1996" | "winter_2009";
+            /**
+             * Segments M
+             * @description Measured segment lengths (m) overriding the table's; masses stay scaled from mass_kg, COM positions and radii of gyration are the table's fractions of the given length.
+             */
+            segments_m?: {
+                [key: string]: number;
+            } | null;
         };
         /** SegmentSpec */
         SegmentSpec: {
@@ -982,9 +1026,29 @@ export interface components {
              * @enum {string}
              */
             technique: "free" | "squat" | "stoop";
+            /** @description Observed postures, {"start": {joint: deg}, "end": {...}, "tolerance_deg": 1}: hard constraints at t = 0 and t = duration (docs/engine.md, "Observed postures"). `technique` stays beside it. */
+            postures?: components["schemas"]["Postures"] | null;
             /** Transcription */
             transcription?: components["schemas"]["PaperTranscription"] | components["schemas"]["CollocationTranscription"];
             ergonomics?: components["schemas"]["Ergonomics"];
+        };
+        /**
+         * TaskOptions
+         * @description Optional body of POST /measurements/{id}/task (measure/task.py, extract_task).
+         */
+        TaskOptions: {
+            /**
+             * Postures
+             * @description the ends whose recorded joint angles go into the task's postures
+             */
+            postures?: ("start" | "end")[];
+            /**
+             * Body
+             * @description "recording": the subject carries the recording's segment lengths (subject.segments_m)
+             * @default scaled
+             * @enum {string}
+             */
+            body: "scaled" | "recording";
         };
         /**
          * Trajectory
@@ -2409,7 +2473,11 @@ export interface operations {
             };
             cookie?: never;
         };
-        requestBody?: never;
+        requestBody?: {
+            content: {
+                "application/json": components["schemas"]["TaskOptions"] | null;
+            };
+        };
         responses: {
             /** @description {task, lift_phase, start_posture_deg, end_posture_deg} */
             200: {
@@ -2473,6 +2541,58 @@ export interface operations {
         requestBody?: never;
         responses: {
             /** @description per-angle RMSE, correlation, start/end errors; COP vs TMA; the measured lift's verdicts */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": unknown;
+                };
+            };
+            /** @description Unauthorized */
+            401: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description Not Found */
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description Unprocessable Content (errors[] names each bad field) */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+        };
+    };
+    measurement_feasibility_api_v1_measurements__measurement_id__feasibility_get: {
+        parameters: {
+            query?: {
+                /** @description a succeeded job of yours: its task's body, and its prediction's objective terms */
+                job_id?: string | null;
+            };
+            header?: never;
+            path: {
+                measurement_id: string;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description broken constraints (what, by how much, when) of the recorded motion on the task's body; objective terms on the recording and the prediction */
             200: {
                 headers: {
                     [name: string]: unknown;

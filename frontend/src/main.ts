@@ -1,6 +1,7 @@
 // LiftSim UI entry: task form and jobs list in the sidebar; the main area shows the view named
 // by the hash: #/jobs/{id} (result), #/jobs/{id}/measured/{measurement} (result against a
-// measured lift), #/measurements, #/compare/{id,id,...}, #/sweep, #/sweep/{id}.
+// measured lift; .../beside/{other job}: with another prediction overlaid), #/measurements,
+// #/compare/{id,id,...}, #/sweep, #/sweep/{id}.
 import "./style.css";
 import { setApiKey, apiKey } from "./api/client";
 import type { JobView } from "./api/types";
@@ -69,7 +70,7 @@ function home(): void {
 
 function route(): void {
   const parts = location.hash.replace(/^#\/?/, "").split("/").filter(Boolean);
-  if (parts[0] === "jobs" && parts[1]) renderResult(main, parts[1], parts[2] === "measured" ? parts[3] : undefined);
+  if (parts[0] === "jobs" && parts[1]) renderResult(main, parts[1], parts[2] === "measured" ? parts[3] : undefined, parts[4] === "beside" ? parts[5] : undefined);
   else if (parts[0] === "measurements") { destroyAll(); renderMeasurements(main); }
   else if (parts[0] === "compare") renderCompare(main, (parts[1] ?? "").split(",").filter(Boolean));
   else if (parts[0] === "sweep" && parts[1]) renderSweep(main, parts[1]);

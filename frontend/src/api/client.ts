@@ -70,6 +70,11 @@ export const api = {
   measurement: (id: string) => request<MeasurementView>("GET", `measurements/${encodeURIComponent(id)}`),
   measurementCompare: (id: string, jobId: string) =>
     request<MeasuredComparison>("GET", `measurements/${encodeURIComponent(id)}/compare?job_id=${encodeURIComponent(jobId)}`),
+  /** POST /measurements/{id}/task with its options (the recorded postures, the recording's body). */
+  measurementTask: (id: string, options?: { postures?: ("start" | "end")[]; body?: "scaled" | "recording" }) =>
+    request<{ task: Record<string, unknown> }>("POST", `measurements/${encodeURIComponent(id)}/task`, options),
+  measurementFeasibility: (id: string, jobId: string) =>
+    request<Feasibility>("GET", `measurements/${encodeURIComponent(id)}/feasibility?job_id=${encodeURIComponent(jobId)}`),
   /** Upload the file's bytes as they are; `query` carries ?format= and the optional subject/box fields. */
   uploadMeasurement: async (file: Blob, query: Record<string, string>): Promise<MeasurementView> => {
     const qs = new URLSearchParams(Object.entries(query).filter(([, v]) => v !== "")).toString();
@@ -111,6 +116,14 @@ export interface MeasuredComparison {
   measured: { joint_angles_deg: Record<string, number[]>; body_angle_deg: Record<string, number[]>; points: Record<string, [number, number][]> | null };
   cop_vs_tma: { measured_cop_x_m: number[]; predicted_tma_m: number[]; rmse_m: number; measured_tma_m?: number[] } | null;
   measured_analysis?: { verdicts?: string[] };
+}
+
+/** GET /measurements/{id}/feasibility (measure/feasibility.py). */
+export interface Feasibility {
+  feasible: boolean;
+  checked: string[];
+  broken: { constraint: string; what: string; unit: string; max_violation: number; t_s: number; broken_from_s: number; broken_to_s: number }[];
+  objective: Record<"recording" | "prediction", { terms: Record<string, number>; weights: Record<string, number>; weighted_total: number } | undefined>;
 }
 
 export const urls = {

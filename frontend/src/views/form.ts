@@ -9,6 +9,7 @@ import {
   checkNumber, getPath, setPath, type NumField,
 } from "./fields";
 import { handsPanel, percentileChooser } from "./form_workplace";
+import { posturesPanel } from "./form_postures";
 import { drawSchematic } from "./schematic";
 
 type Task = Record<string, any>;
@@ -88,6 +89,7 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     }
   };
   const hands = handsPanel(() => task(), writeModel);
+  const postures = posturesPanel();
   const advanced = h("details", { id: "advanced-frame" },
     h("summary", {}, "Advanced: the model frame (wrist x, y from the ankle joint, m)"),
     group("start", "Start: wrist at t = 0", ...POINT_FIELDS("start").map(numInput)),
@@ -101,6 +103,7 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     group("box", "Box", ...BOX_FIELDS.map(numInput)),
     hands.el,
     schematic,
+    postures.el,
     advanced,
     group("timing", "Timing", numInput(DURATION_FIELD)),
     group("subject", "Subject", subjectKind, scaledBox, percentile.el),
@@ -152,6 +155,9 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
       : { kind: "paper", limit_checks: byPath("transcription.limit_checks").value };
     t.ergonomics = { ...(t.ergonomics ?? {}), coupling: byPath("ergonomics.coupling").value };
     for (const f of ERGONOMICS_FIELDS) t.ergonomics[f.path.split(".")[1]] = Number(byPath(f.path).value);
+    const observed = postures.read();
+    if (observed) t.postures = observed;
+    else delete t.postures;
     return t;
   }
 
@@ -179,6 +185,7 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     byPath("transcription.kind").value = String(values.transcription.kind ?? "paper");
     byPath("transcription.limit_checks").value = String(values.transcription.limit_checks ?? "adaptive");
     byPath("ergonomics.coupling").value = String(values.ergonomics.coupling);
+    postures.load(t.postures);
     syncVisibility();
     hands.fromTask(task());
     redraw();

@@ -1,6 +1,8 @@
 // Measured lifts (docs/measurements.md): upload a recording (LiftSim JSON/CSV, OpenSim
 // .trc/.mot/.sto, C3D), see the lift phase and the task made from it, and solve that task to
-// compare the prediction with the recording (#/jobs/{job}/measured/{measurement}).
+// compare the prediction with the recording (#/jobs/{job}/measured/{measurement}); or predict it
+// from the recorded start and end postures as well, beside today's prediction
+// (#/jobs/{job}/measured/{measurement}/beside/{job}).
 import { ApiError, api, type MeasurementView } from "../api/client";
 import { clear, fmt, h } from "../dom";
 
@@ -15,18 +17,32 @@ function formatOf(name: string): string {
   return FORMATS.includes(ext) ? ext : "json";
 }
 
+async function solved(task: Record<string, unknown>, status: HTMLElement, what: string): Promise<string> {
+  const job = await api.submit(task);
+  for (;;) {
+    const j = await api.job(job.id);
+    status.textContent = `${what}: job ${j.id} ${j.status}`;
+    if (j.status === "succeeded") return job.id;
+    if (j.status === "failed" || j.status === "cancelled") throw new Error(`${what}: job ${j.status}: ${String(j.error ?? "")}`);
+    await new Promise((r) => setTimeout(r, 400));
+  }
+}
+
 async function solveAndCompare(m: MeasurementView, status: HTMLElement): Promise<void> {
   if (!m.task) return;
   status.textContent = "Submitting the measured task…";
-  const job = await api.submit(m.task);
-  for (;;) {
-    const j = await api.job(job.id);
-    status.textContent = `Job ${j.id}: ${j.status}`;
-    if (j.status === "succeeded") break;
-    if (j.status === "failed" || j.status === "cancelled") throw new Error(`job ${j.status}: ${String(j.error ?? "")}`);
-    await new Promise((r) => setTimeout(r, 400));
-  }
-  location.hash = `#/jobs/${job.id}/measured/${m.id}`;
+  location.hash = `#/jobs/${await solved(m.task, status, "prediction")}/measured/${m.id}`;
+}
+
+/** The lift predicted with the recorded start and end postures and the recording's body, overlaid
+ * on today's prediction (from the positions alone) and the measurement. */
+async function predictFromObserved(m: MeasurementView, status: HTMLElement): Promise<void> {
+  if (!m.task) return;
+  status.textContent = "Making the task with the observed postures…";
+  const observed = (await api.measurementTask(m.id, { postures: ["start", "end"], body: "recording" })).task;
+  const [plain, withPostures] = await Promise.all([solved(m.task, status, "prediction"),
+    solved({ ...observed, name: `${String(observed.name ?? m.name)}, observed start and end` }, status, "from the observed postures")]);
+  location.hash = `#/jobs/${withPostures}/measured/${m.id}/beside/${plain}`;
 }
 
 function row(m: MeasurementView): HTMLElement {
@@ -38,10 +54,15 @@ function row(m: MeasurementView): HTMLElement {
     title: m.task ? "Solve the measured task and overlay the measurement on the result" : (m.task_error ?? ""),
     onclick: () => { void solveAndCompare(m, status).catch((e: Error) => { status.textContent = e.message; status.classList.add("error-text"); }); },
   }, "Solve and compare");
+  const observed = h("button", {
+    type: "button", class: "predict-observed", "data-measurement": m.id, disabled: !m.task,
+    title: "Impose the recorded start and end postures and the recording's segment lengths; overlay today's prediction too",
+    onclick: () => { void predictFromObserved(m, status).catch((e: Error) => { status.textContent = e.message; status.classList.add("error-text"); }); },
+  }, "Predict from the observed start and end");
   return h("tr", { "data-measurement": m.id },
     h("td", {}, m.name), h("td", {}, m.source_format), h("td", {}, String(m.n_samples)), h("td", {}, phase),
     h("td", { class: m.task ? "" : "muted" }, m.task ? `duration ${fmt(Number(m.task.duration), 2, "s")}` : (m.task_error ?? "no task")),
-    h("td", { class: "row-actions" }, button, " ", status));
+    h("td", { class: "row-actions" }, button, " ", observed, " ", status));
 }
 
 export function renderMeasurements(main: HTMLElement): void {

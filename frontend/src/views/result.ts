@@ -6,6 +6,7 @@ import { api, documentedPaths, urls, type MeasuredComparison } from "../api/clie
 import type { JobView, Result } from "../api/types";
 import { JOINTS, balanceMargin, peakAbs } from "./lift";
 import { COLORS, clear, fmt, h } from "../dom";
+import { feasibilityCard } from "./feasibility";
 import { postureStrip, type PostureStrip } from "../charts/posture";
 import { destroyAll, setCursorTime, timeChart, type LineSpec, type RefLine } from "../charts/timeseries";
 import { fetchSceneDescription } from "../scene/describe";
@@ -74,15 +75,19 @@ export function onResultTime(r: Result, values: number[]): number[] {
 
 /** The three figures for one result, on the shared cursor; a measured lift's comparison, when
  * given, adds its joint angles and centre of pressure as dashed lines in the same colours. */
-export function resultCharts(r: Result, hosts: { angles: HTMLElement; torques: HTMLElement; tma: HTMLElement; compression: HTMLElement }, onCursor: (t: number | null, i: number | null) => void, measured?: MeasuredComparison): void {
+export function resultCharts(r: Result, hosts: { angles: HTMLElement; torques: HTMLElement; tma: HTMLElement; compression: HTMLElement }, onCursor: (t: number | null, i: number | null) => void, measured?: MeasuredComparison, beside?: Result): void {
   const tr = r.trajectory, n = tr.t.length;
   const limits = r.model.joint_torque_limits_Nm ?? {};
   const angleLines: LineSpec[] = JOINTS.map((j, k) => ({ key: j, label: j, values: tr.joint_angles_deg[j], color: COLORS[k] }));
   if (measured) {
     JOINTS.forEach((j, k) => angleLines.push({ key: `measured_${j}`, label: `measured ${j}`, values: onResultTime(r, measured.measured.joint_angles_deg[j]), color: COLORS[k], dash: [6, 4], width: 1.4 }));
   }
+  if (beside) { // another prediction of the same lift (its samples are uniform in time, so on normalised time)
+    JOINTS.forEach((j, k) => angleLines.push({ key: `beside_${j}`, label: `other prediction ${j}`, color: COLORS[k], dash: [1, 3], width: 1.4,
+      values: onResultTime(r, beside.trajectory.joint_angles_deg[j]) }));
+  }
   timeChart(hosts.angles, {
-    key: "angles", title: measured ? "Joint angles, dashed: measured (seed Fig. 6/8)" : "Joint angles (seed Fig. 6/8)", yLabel: "angle (°)", t: tr.t, onCursorTime: onCursor,
+    key: "angles", title: (measured ? "Joint angles, dashed: measured" : "Joint angles") + (beside ? ", dotted: the other prediction" : "") + " (seed Fig. 6/8)", yLabel: "angle (°)", t: tr.t, onCursorTime: onCursor,
     lines: angleLines,
   });
   const torqueLines: LineSpec[] = JOINTS.map((j, k) => ({ key: j, label: j, values: tr.joint_torques_Nm[j], color: COLORS[k] }));
@@ -124,7 +129,9 @@ export function errorTable(c: MeasuredComparison): HTMLElement {
     h("tbody", {}, ...rows("joint", c.joint_angles), ...rows("segment", c.segment_angles)));
 }
 
-export function renderResult(main: HTMLElement, id: string, measurementId?: string): void {
+/** A result page; with `measurementId`, against that measured lift (and where it breaks the model);
+ * with `besideId` too, another prediction of the same lift overlaid (dotted). */
+export function renderResult(main: HTMLElement, id: string, measurementId?: string, besideId?: string): void {
   destroyAll();
   activeScene?.bridge.dispose();
   activeScene = null;
@@ -174,6 +181,7 @@ export function renderResult(main: HTMLElement, id: string, measurementId?: stri
       }
     };
     let measured: MeasuredComparison | undefined;
+    let beside: Result | undefined;
     if (measurementId) {
       try {
         measured = await api.measurementCompare(measurementId, id);
@@ -182,11 +190,21 @@ export function renderResult(main: HTMLElement, id: string, measurementId?: stri
           h("div", { class: "table-host" }, errorTable(measured)),
           h("h4", {}, "The measured lift's own verdicts (inverse dynamics of the measured motion)"),
           h("ul", { class: "verdicts", id: "measured-verdicts" }, ...(measured.measured_analysis?.verdicts ?? []).map((v) => h("li", {}, v)))));
+        if (besideId) {
+          const [other, otherCmp] = await Promise.all([api.result(besideId), api.measurementCompare(measurementId, besideId)]);
+          beside = other;
+          const otherTable = errorTable(otherCmp);
+          otherTable.id = "measured-errors-beside";
+          measuredHost.append(h("section", { class: "card", "aria-labelledby": "beside-title" },
+            h("h3", { id: "beside-title" }, `The other prediction (dotted): ${String(other.task.name ?? besideId)}`),
+            h("div", { class: "table-host" }, otherTable)));
+        }
+        measuredHost.append(feasibilityCard(await api.measurementFeasibility(measurementId, id)));
       } catch (e) {
         measuredHost.append(h("p", { class: "error-text", id: "measured-error" }, `Could not compare with measurement ${measurementId}: ${(e as Error).message}`));
       }
     }
-    resultCharts(r, hosts, onCursor, measured);
+    resultCharts(r, hosts, onCursor, measured, beside);
     posture = postureStrip(strip, r, 8, measured?.measured.points ?? undefined);
     const said = (r.analysis?.verdicts as string[] | undefined) ?? [];
     verdicts.append(...(said.length ? said.map((v) => h("li", {}, v)) : [h("li", { class: "muted" }, "No verdicts in this result.")]));

@@ -51,7 +51,10 @@ def posture_bounds_rad(task, rom_lo: np.ndarray, rom_hi: np.ndarray, which: str)
 
 def wrist_xy(q: np.ndarray, lengths_m: np.ndarray) -> np.ndarray:
     """Wrist position (m, ankle frame) of postures q (..., 5) rad: the chain of docs/contract.md,
-    Conventions (φ_shank = 90° − q_ankle, ..., φ_forearm = φ_upper_arm + q_elbow)."""
+    Conventions (φ_shank = 90° − q_ankle, ..., φ_forearm = φ_upper_arm + q_elbow). The positions
+    alone, in a few µs: the optimiser below calls it thousands of times, and the CasADi-free
+    model.newton_euler.link_kinematics (velocities, accelerations, COMs too) takes ms a call;
+    tests/problem/test_postures.py checks it against the engine's kinematics."""
     q = np.asarray(q, dtype=float)
     sh = np.pi / 2 - q[..., 0]
     th = sh + q[..., 1]

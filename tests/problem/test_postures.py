@@ -10,7 +10,7 @@ from pydantic import ValidationError
 from liftsim.model.body import JOINTS
 from liftsim.model.subjects import body_for_subject
 from liftsim.problem.errors import TaskUnreachable
-from liftsim.problem.postures import check_postures, min_wrist_distance_m, posture_bounds_rad, wrist_xy
+from liftsim.problem.postures import REACH_TOLERANCE_M, check_postures, min_wrist_distance_m, posture_bounds_rad, wrist_xy
 from liftsim.problem.reach import check_reach
 from liftsim.problem.resolved import resolve
 from liftsim.problem.structure import structure_key
@@ -82,6 +82,8 @@ def test_wrist_chain_matches_the_engine_kinematics():
     lo, hi = q - 1e-9, q + 1e-9  # every joint fixed: the distance is that of the one posture
     d, _ = min_wrist_distance_m(wrist_xy(q, lengths) + [0.03, 0.04], lo, hi, body)
     assert d == pytest.approx(0.05, abs=1e-6)
+    d, q_best = min_wrist_distance_m(wrist_xy(q, lengths), q - np.radians(30), q + np.radians(30), body)
+    assert d < REACH_TOLERANCE_M / 10 and np.all(np.abs(q_best - q) <= np.radians(30) + 1e-9)  # free: reached
 
 
 def test_bounds_narrow_only_the_given_joints_and_the_structure_is_unchanged():

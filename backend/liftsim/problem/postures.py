@@ -55,31 +55,40 @@ def wrist_xy(q: np.ndarray, lengths_m: np.ndarray) -> np.ndarray:
     alone, in a few µs: the optimiser below calls it thousands of times, and the CasADi-free
     model.newton_euler.link_kinematics (velocities, accelerations, COMs too) takes ms a call;
     tests/problem/test_postures.py checks it against the engine's kinematics."""
-    q = np.asarray(q, dtype=float)
-    sh = np.pi / 2 - q[..., 0]
-    th = sh + q[..., 1]
-    tr = th - q[..., 2]
-    ua = tr - np.pi + q[..., 3]
-    phi = np.stack([sh, th, tr, ua, ua + q[..., 4]], axis=-1)
+    phi = _segment_angles(q)
     return np.stack([(lengths_m * np.cos(phi)).sum(-1), (lengths_m * np.sin(phi)).sum(-1)], axis=-1)
+
+
+# φ = _PHI_OF_Q q + _PHI_OFFSET (docs/contract.md, Conventions), for the distance's gradient
+_PHI_OF_Q = np.array([[-1, 0, 0, 0, 0], [-1, 1, 0, 0, 0], [-1, 1, -1, 0, 0], [-1, 1, -1, 1, 0], [-1, 1, -1, 1, 1]], float)
+_PHI_OFFSET = np.array([np.pi / 2, np.pi / 2, np.pi / 2, -np.pi / 2, -np.pi / 2])
+
+
+def _segment_angles(q):
+    return np.asarray(q, dtype=float) @ _PHI_OF_Q.T + _PHI_OFFSET
 
 
 def min_wrist_distance_m(target_xy, lo: np.ndarray, hi: np.ndarray, body: BodyModel) -> tuple[float, np.ndarray]:
     """The smallest distance from the target the wrist reaches with q within [lo, hi], and the
-    posture reaching it: bounded quasi-Newton from a grid of starts over the free joints (three
-    per free joint), so a local minimum far from the global one is not taken for it."""
+    posture reaching it: bounded SQP from a grid of starts over the free joints (three per free
+    joint), so a local minimum far from the global one is not taken for it."""
     lengths = np.array([body.segment(b).length for b in _CHAIN])
     target = np.asarray(target_xy, dtype=float)
 
-    def dist2(q):
-        d = wrist_xy(q, lengths) - target
-        return float(d @ d)
+    def dist2(q):  # squared distance and its gradient
+        phi = _segment_angles(q)
+        d = np.array([lengths @ np.cos(phi), lengths @ np.sin(phi)]) - target
+        dphi = lengths * (-d[0] * np.sin(phi) + d[1] * np.cos(phi))
+        return float(d @ d), 2.0 * dphi @ _PHI_OF_Q
 
     free = [i for i in range(5) if hi[i] - lo[i] > np.radians(5.0)]
     grids = [np.linspace(lo[i], hi[i], 5)[1:4] if i in free else [(lo[i] + hi[i]) / 2] for i in range(5)]
     best = (np.inf, None)
     for q0 in itertools.product(*grids):
-        r = minimize(dist2, np.array(q0), method="L-BFGS-B", bounds=list(zip(lo, hi)))
+        # SLSQP: L-BFGS-B's Fortran core runs BLAS threads that, on a busy machine, made each
+        # check take seconds instead of a tenth of one
+        r = minimize(dist2, np.array(q0), jac=True, method="SLSQP", bounds=list(zip(lo, hi)),
+                     options={"ftol": 1e-14, "maxiter": 200})
         if r.fun < best[0]:
             best = (float(r.fun), r.x)
             if best[0] < (REACH_TOLERANCE_M / 10) ** 2:

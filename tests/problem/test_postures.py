@@ -134,3 +134,21 @@ def test_measured_segment_lengths_override_lengths_only():
     assert b.segment("head") == a.segment("head")
     with pytest.raises(ValidationError):
         parse_task({**SEED_TASK, "subject": {**scaled, "segments_m": {"shank": 0.01}}})
+
+
+def test_a_technique_the_given_lift_off_angles_cannot_meet_is_refused():
+    from liftsim.problem.technique import stoop_squat_index
+
+    stoop = {"ankle": 0, "knee": 10, "hip": 110}  # legs nearly straight, trunk bent over
+    index = stoop_squat_index([0, 10, 110, 0, 0])
+    assert index > 90
+    with pytest.raises(TaskUnreachable) as e:
+        check_postures(parse_task({**SEED_TASK, "technique": "squat", "postures": {"start": stoop}}),
+                       task_body(SEED_TASK))
+    assert e.value.fields == ("technique", "postures.start") and f"at {index:.0f}" in str(e.value)
+    # the same angles with the technique they meet, or with only two of the three joints: no refusal
+    # from the technique (the reach of the target is another check)
+    from liftsim.problem.postures import _check_technique
+
+    _check_technique(parse_task({**SEED_TASK, "technique": "stoop", "postures": {"start": stoop}}))
+    _check_technique(parse_task({**SEED_TASK, "technique": "squat", "postures": {"start": {"knee": 10, "hip": 110}}}))

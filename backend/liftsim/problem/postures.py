@@ -21,6 +21,7 @@ from scipy.optimize import minimize
 
 from liftsim.model.body import JOINTS, BodyModel, ranges_rad
 from liftsim.problem.errors import TaskUnreachable
+from liftsim.problem.technique import stoop_squat_index, technique_params
 
 # 1 mm: far below the ~2 cm a 1° tolerance lets the wrist move, and far above the optimiser's
 # own accuracy, so a refusal is a real disagreement
@@ -108,6 +109,7 @@ def check_postures(task, body: BodyModel) -> None:
                     f"postures.{which}.{j}",
                     f"postures.{which}.{j} = {deg:g}° is outside the {j} range of motion [{a:g}°, {b:g}°] "
                     f"(ranges \"{task.ranges}\")")
+    _check_technique(task)
     for which in ENDS:
         if not given_angles_deg(task, which):
             continue
@@ -121,3 +123,22 @@ def check_postures(task, body: BodyModel) -> None:
                 f"this body: with the given angles (± {task.postures.tolerance_deg:g}°) the wrist comes no "
                 f"closer than {100 * dist:.1f} cm to the target",
                 fields=(f"postures.{which}", which))
+
+
+def _check_technique(task) -> None:
+    """A named technique the given lift-off angles cannot meet: its row (problem/technique.py,
+    linear in ankle, knee, hip) stays > 0 over the whole tolerance box."""
+    start = given_angles_deg(task, "start")
+    if task.technique == "free" or not {"ankle", "knee", "hip"} <= set(start):
+        return
+    a, b, c = technique_params(task.technique)
+    q = np.radians([start["ankle"], start["knee"], start["hip"]])
+    coeff = np.array([a, b - a, a])  # a·(q_ankle − q_knee + q_hip) + b·q_knee
+    best = float(coeff @ q - c - np.radians(task.postures.tolerance_deg) * np.abs(coeff).sum())
+    if best > 0:
+        index = stoop_squat_index([*np.degrees(q), 0.0, 0.0])
+        raise TaskUnreachable(
+            "technique",
+            f"technique \"{task.technique}\" and postures.start disagree: the given ankle, knee and hip "
+            f"(± {task.postures.tolerance_deg:g}°) put the Stoop-Squat-Index at {index:.0f}",
+            fields=("technique", "postures.start"))

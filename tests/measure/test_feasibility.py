@@ -111,3 +111,47 @@ def test_recorded_postures_and_body_of_a_millard_trial():
     assert extraction_summary(m)["task"] == extract_task(m) and "segments_m" not in extract_task(m)["subject"]
     only_start = extract_task(m, ph, postures=("start",))
     assert set(only_start["postures"]["start"]) == set(JOINTS) and only_start["postures"]["end"] == {}
+
+
+def test_recorded_postures_are_fitted_into_range_with_the_smallest_tolerance_that_holds():
+    from liftsim.measure.task import POSTURE_TOLERANCES_DEG
+    from liftsim.problem.errors import TaskUnreachable
+    from liftsim.problem.postures import check_postures
+    from liftsim.problem.task import parse_task
+
+    hyper = np.array([0.0, 5.0, 5.0, 60.0, -3.0])  # the arm straightened 3° past 0° at placement
+
+    def lift(t):
+        s = np.clip((t - PAD_S) / LIFT_S, 0.0, 1.0)
+        return Q_START + (hyper - Q_START) * (s * s * (3 - 2 * s))
+
+    m = _recording(lift)
+    summary = extraction_summary(m, postures=("start", "end"))
+    task = summary["task"]
+    moved = summary["postures_fitted"]["moved_into_range"]
+    at_placement = np.degrees(joint_angles_rad(m)[lift_phase(m).i_end, JOINTS.index("elbow")])
+    assert at_placement < -1  # the recording is straightened past 0° when the box settles
+    assert list(moved) == ["end.elbow"] and moved["end.elbow"]["recorded_deg"] == pytest.approx(at_placement, abs=0.05)
+    assert task["postures"]["end"]["elbow"] == 0.0  # the "lifting" elbow range starts at 0°
+    tol = task["postures"]["tolerance_deg"]
+    assert tol == summary["postures_fitted"]["tolerance_deg"] and tol in POSTURE_TOLERANCES_DEG
+    body = task_body(task)
+    check_postures(parse_task(task), body)  # it holds with the tolerance chosen ...
+    smaller = [t for t in POSTURE_TOLERANCES_DEG if t < tol]
+    for t in smaller:  # ... and with none smaller
+        with pytest.raises(TaskUnreachable):
+            check_postures(parse_task({**task, "postures": {**task["postures"], "tolerance_deg": t}}), body)
+
+
+def test_postures_that_hold_with_no_tolerance_keep_the_widest_and_are_refused():
+    """Millard's recorded angles on the stature-scaled body (its trunk 8 cm longer than the
+    recorded hip-shoulder line) miss the recorded wrist even at the widest tolerance."""
+    from liftsim.measure.task import POSTURE_TOLERANCES_DEG
+    from liftsim.problem.errors import TaskUnreachable
+    from liftsim.problem.reach import check_reach
+
+    task = extract_task(millard(1), postures=("start", "end"), body="scaled")
+    assert task["postures"]["tolerance_deg"] == max(POSTURE_TOLERANCES_DEG)
+    with pytest.raises(TaskUnreachable):
+        check_reach(task)
+    assert extract_task(millard(1), postures=("start", "end"), body="recording")["postures"]["tolerance_deg"] == 1.0

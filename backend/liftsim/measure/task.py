@@ -12,7 +12,11 @@ The task's start and end are the measured wrist centre at those samples, in the 
 
 Options of `extract_task` (the body of `POST /measurements/{id}/task`):
 - `postures=("start", "end")`: the recorded joint angles at lift-off and/or placement become the
-  task's `postures` (all five joints, rounded to 0.1°);
+  task's `postures` (all five joints, rounded to 0.1°). A recorded angle outside the task's range
+  of motion (e.g. an elbow at −1°, joint-centre noise about a straight arm) is brought to the
+  range's end; the tolerance is the smallest of POSTURE_TOLERANCES_DEG with which the angles and
+  the wrist targets hold together on the task's body (problem/postures.py), so the task passes the
+  checks before solving. `extraction_summary` reports both (`postures_fitted`);
 - `body="recording"`: the subject's `segments_m` are the recording's own segment lengths, the
   mean joint-centre distances over the lift phase (`segment_lengths_m`; needs `points`, stature
   and mass).
@@ -27,9 +31,13 @@ import numpy as np
 
 from liftsim.measure.format import JOINTS, MeasuredLift
 from liftsim.measure.motion import ankle_origin, joint_angles_rad
-from liftsim.problem.task import normalise_task
+from liftsim.problem.errors import TaskUnreachable
+from liftsim.problem.postures import check_postures
+from liftsim.problem.task import normalise_task, parse_task, task_body
 
 RISE_M, REST_M, SETTLE_M = 0.01, 0.002, 0.01
+# the default tolerance first; wider ones for recordings whose joint centres vary along a segment
+POSTURE_TOLERANCES_DEG = (1.0, 2.0, 3.0, 5.0)
 
 
 @dataclass(frozen=True)
@@ -127,7 +135,25 @@ def extract_task(m: MeasuredLift, phase: LiftPhase | None = None, *, postures: t
             raise ValueError("subject.stature_m and subject.mass_kg are needed to scale a recording's body")
         task["subject"] = {**task["subject"], "segments_m": segment_lengths_m(m, phase)}
     task.update(overrides)
-    return normalise_task(task)
+    task = normalise_task(task)
+    return fit_postures(task) if task.get("postures") else task
+
+
+def fit_postures(task: dict[str, Any]) -> dict[str, Any]:
+    """The task with its recorded postures brought into its ranges of motion and the smallest
+    tolerance of POSTURE_TOLERANCES_DEG that holds them with the wrist targets (the widest when
+    none does: the API then names the disagreement)."""
+    body = task_body(task)
+    postures = {e: {j: min(max(v, body.joint_ranges_deg[j][0]), body.joint_ranges_deg[j][1]) for j, v in a.items()}
+                for e, a in task["postures"].items() if e in ("start", "end")}
+    for tol in POSTURE_TOLERANCES_DEG:
+        fitted = normalise_task({**task, "postures": {**postures, "tolerance_deg": tol}})
+        try:
+            check_postures(parse_task(fitted), body)
+            return fitted
+        except TaskUnreachable:
+            continue
+    return fitted
 
 
 def extraction_summary(m: MeasuredLift, phase: LiftPhase | None = None, **options: Any) -> dict[str, Any]:
@@ -135,10 +161,17 @@ def extraction_summary(m: MeasuredLift, phase: LiftPhase | None = None, **option
     reports and the API."""
     phase = phase or lift_phase(m)
     q = np.degrees(joint_angles_rad(m))
-    return {
+    out = {
         "lift_phase": {"t_start_s": phase.t_start_s, "t_end_s": phase.t_end_s, "duration_s": phase.duration_s,
                        "i_start": phase.i_start, "i_end": phase.i_end, "traced": phase.traced},
         "start_posture_deg": {j: float(q[phase.i_start, i]) for i, j in enumerate(JOINTS)},
         "end_posture_deg": {j: float(q[phase.i_end, i]) for i, j in enumerate(JOINTS)},
         "task": extract_task(m, phase, **options),
     }
+    if out["task"].get("postures"):
+        recorded = recorded_postures(m, phase, tuple(options.get("postures", ())))
+        out["postures_fitted"] = {
+            "tolerance_deg": out["task"]["postures"]["tolerance_deg"],
+            "moved_into_range": {f"{e}.{j}": {"recorded_deg": v, "used_deg": out["task"]["postures"][e][j]}
+                                 for e, a in recorded.items() for j, v in a.items() if v != out["task"]["postures"][e][j]}}
+    return out

@@ -9,7 +9,9 @@ the same with or without postures. Checked before any solve (CasADi-free, the AP
 - the given angles and that end's wrist target must both hold on the task's body: the smallest
   wrist-to-target distance over the free joints (each within its range, the given ones within
   their tolerance) must be at most REACH_TOLERANCE_M, else the task is refused, naming
-  `postures.<end>` and `<end>` with that distance.
+  `postures.<end>` and `<end>` with that distance;
+- a named `technique` the given lift-off ankle, knee and hip cannot meet within their tolerance
+  is refused, naming `technique` and `postures.start`.
 """
 
 from __future__ import annotations
@@ -86,8 +88,8 @@ def min_wrist_distance_m(target_xy, lo: np.ndarray, hi: np.ndarray, body: BodyMo
     grids = [np.linspace(lo[i], hi[i], 5)[1:4] if i in free else [(lo[i] + hi[i]) / 2] for i in range(5)]
     best = (np.inf, None)
     for q0 in itertools.product(*grids):
-        # SLSQP: L-BFGS-B's Fortran core runs BLAS threads that, on a busy machine, made each
-        # check take seconds instead of a tenth of one
+        # SLSQP: with L-BFGS-B (its BLAS calls start threads) a check took seconds instead of a
+        # tenth of one on a busy machine
         r = minimize(dist2, np.array(q0), jac=True, method="SLSQP", bounds=list(zip(lo, hi)),
                      options={"ftol": 1e-14, "maxiter": 200})
         if r.fun < best[0]:

@@ -11,7 +11,7 @@ from liftsim.problem import constraints as con
 from liftsim.problem.errors import TaskUnreachable
 from liftsim.problem.reach import check_reach
 from liftsim.problem.resolved import resolve
-from liftsim.problem.surfaces import SHELF_THICKNESS_M, task_surfaces
+from liftsim.problem.surfaces import SHELF_THICKNESS_M, UNDER_SHELF_GAP_M, task_surfaces
 from liftsim.problem.task import SEED_TASK, parse_task
 
 BENCH = {"box": {"depth": 0.30, "height": 0.30, "mass": 12.0}, "duration": 1.5,
@@ -42,7 +42,9 @@ def test_seed_lift_box_starts_beneath_the_shelf():
     ah = body_for_subject(task.subject).ankle_height
     s = task_surfaces(task, ah)
     assert s["start"].kind == "table" and s["end"].kind == "shelf"
-    assert s["end"].slab and s["end"].bottom_y == pytest.approx(s["end"].top_y - SHELF_THICKNESS_M)
+    start_box_top = task.start.y + task.grip.y + task.box.height / 2
+    assert s["end"].slab and s["end"].bottom_y == pytest.approx(start_box_top + UNDER_SHELF_GAP_M)
+    assert s["end"].bottom_y < s["end"].top_y - SHELF_THICKNESS_M
     check_reach(task)  # it fits beneath: not refused
 
 

@@ -11,7 +11,7 @@ import uuid
 from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Query, Request
-from pydantic import BaseModel, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from sqlalchemy import func, select
 
 from liftsim.api.deps import OwnerDep, ReadDB, SettingsDep
@@ -23,7 +23,7 @@ from liftsim.api.routes_analysis import _result_or_404
 from liftsim.measure.compare import compare_lift
 from liftsim.measure.format import MeasuredLift
 from liftsim.measure.importers import read_any
-from liftsim.measure.task import extraction_summary, lift_phase
+from liftsim.measure.task import extract_task, extraction_summary, lift_phase
 
 router = APIRouter(tags=["measurements"])
 SourceFormat = Literal["json", "csv", "trc", "mot", "sto", "c3d"]
@@ -162,16 +162,27 @@ def read_measurement_data(measurement_id: str, owner: OwnerDep, session: ReadDB)
     return _get(session, measurement_id, owner).data
 
 
+class TaskOptions(BaseModel):
+    """Optional body of POST /measurements/{id}/task (measure/task.py, extract_task)."""
+
+    model_config = ConfigDict(extra="forbid")
+    postures: list[Literal["start", "end"]] = Field(
+        default_factory=list, max_length=2, description="the ends whose recorded joint angles go into the task's postures")
+    body: Literal["scaled", "recording"] = Field(
+        "scaled", description='"recording": the subject carries the recording\'s segment lengths (subject.segments_m)')
+
+
 @router.post("/measurements/{measurement_id}/task", summary="The LiftSim task of the measured lift phase",
              responses={200: {"description": "{task, lift_phase, start_posture_deg, end_posture_deg}"},
                         **problem_responses(401, 404, 422)})
-def measurement_task(measurement_id: str, owner: OwnerDep, session: ReadDB):
+def measurement_task(measurement_id: str, owner: OwnerDep, session: ReadDB, options: TaskOptions | None = None):
     m = MeasuredLift.model_validate(_get(session, measurement_id, owner).data)
     try:
-        return extraction_summary(m)
+        return extraction_summary(m, **(options.model_dump() if options else {}))
     except ValueError as exc:
         msg = str(exc)
-        field = "box" if msg.startswith("box.") else "box_com" if "never rises" in msg else "points"
+        field = ("box" if msg.startswith("box.") else "subject" if msg.startswith("subject.")
+                 else "box_com" if "never rises" in msg else "points")
         return validation_problem([{"field": field, "message": msg[:500]}])
 
 
@@ -184,6 +195,29 @@ def compare_measurement(measurement_id: str, owner: OwnerDep, session: ReadDB,
     result = _result_or_404(session, job_id, owner)
     try:
         out = compare_lift(result, m)
+    except ValueError as exc:
+        return validation_problem([{"field": "measurement", "message": str(exc)[:500]}])
+    out["job_id"], out["measurement_id"] = job_id, measurement_id
+    return out
+
+
+@router.get("/measurements/{measurement_id}/feasibility",
+            summary="Which of the model's constraints the measured lift breaks, and its objective terms",
+            responses={200: {"description": "broken constraints (what, by how much, when) of the recorded motion on "
+                                            "the task's body; objective terms on the recording and the prediction"},
+                       **problem_responses(401, 404, 422)})
+def measurement_feasibility(
+        measurement_id: str, owner: OwnerDep, session: ReadDB,
+        job_id: Annotated[str | None, Query(max_length=36, description="a succeeded job of yours: its task's body, "
+                                                                       "and its prediction's objective terms")] = None):
+    m = MeasuredLift.model_validate(_get(session, measurement_id, owner).data)
+    result = _result_or_404(session, job_id, owner) if job_id else None
+    # measure/feasibility evaluates the NLP's own constraint functions, so it loads CasADi: only here
+    from liftsim.measure.feasibility import feasibility_report
+
+    try:
+        task = result["task"] if result else extract_task(m)
+        out = feasibility_report(m, task, prediction=result)
     except ValueError as exc:
         return validation_problem([{"field": "measurement", "message": str(exc)[:500]}])
     out["job_id"], out["measurement_id"] = job_id, measurement_id

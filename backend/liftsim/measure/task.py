@@ -15,6 +15,17 @@ lift-off does not reach below the floor (a box centre marker that is the box's c
 below its geometric centre, would otherwise sink it); without them the default grip is used.
 Where the recorded box path passes through the derived end surface (problem/surfaces.py), the
 task keeps only the floor as an obstacle (`"surfaces": "none"`).
+
+Options of `extract_task` (the body of `POST /measurements/{id}/task`):
+- `postures=("start", "end")`: the recorded joint angles at lift-off and/or placement become the
+  task's `postures` (all five joints, rounded to 0.1°). A recorded angle outside the task's range
+  of motion (e.g. an elbow at −1°, joint-centre noise about a straight arm) is brought to the
+  range's end; the tolerance is the smallest of POSTURE_TOLERANCES_DEG with which the angles and
+  the wrist targets hold together on the task's body (problem/postures.py), so the task passes the
+  checks before solving. `extraction_summary` reports both (`postures_fitted`);
+- `body="recording"`: the subject's `segments_m` are the recording's own segment lengths, the
+  mean joint-centre distances over the lift phase (`segment_lengths_m`; needs `points`, stature
+  and mass).
 """
 
 from __future__ import annotations
@@ -27,10 +38,14 @@ import numpy as np
 from liftsim.measure.format import JOINTS, MeasuredLift
 from liftsim.measure.motion import ankle_origin, joint_angles_rad
 from liftsim.model.subjects import body_for_subject
+from liftsim.problem.errors import TaskUnreachable
+from liftsim.problem.postures import check_postures
 from liftsim.problem.surfaces import path_enters, task_surfaces
-from liftsim.problem.task import normalise_task, parse_task
+from liftsim.problem.task import normalise_task, parse_task, task_body
 
 RISE_M, REST_M, SETTLE_M = 0.01, 0.002, 0.01
+# the default tolerance first; wider ones for recordings whose joint centres vary along a segment
+POSTURE_TOLERANCES_DEG = (1.0, 2.0, 3.0, 5.0)
 
 
 @dataclass(frozen=True)
@@ -95,8 +110,31 @@ def recorded_grip(m: MeasuredLift, phase: LiftPhase, wrist_start_y: float, floor
     return {"x": round(float(np.clip(off[0], -0.5, 0.5)), 4), "y": round(float(np.clip(off[1], -0.5, 0.5)), 4)}
 
 
-def extract_task(m: MeasuredLift, phase: LiftPhase | None = None, **overrides: Any) -> dict[str, Any]:
-    """The LiftSim task (plain JSON, validated) for the measured lift's lift phase."""
+_SEGMENT_ENDS = {"shank": ("ankle", "knee"), "thigh": ("knee", "hip"), "trunk": ("hip", "shoulder"),
+                  "upper_arm": ("shoulder", "elbow"), "forearm": ("elbow", "wrist")}
+
+
+def segment_lengths_m(m: MeasuredLift, phase: LiftPhase) -> dict[str, float]:
+    """Mean joint-centre distance of each chain segment over the lift phase, m."""
+    if m.points is None:
+        raise ValueError("points are needed for the recording's segment lengths (body \"recording\")")
+    w = phase.window
+    return {s: round(float(np.mean(np.hypot(*(np.asarray(m.points[b], dtype=float)[w]
+                                             - np.asarray(m.points[a], dtype=float)[w]).T))), 4)
+            for s, (a, b) in _SEGMENT_ENDS.items()}
+
+
+def recorded_postures(m: MeasuredLift, phase: LiftPhase, ends: tuple[str, ...]) -> dict[str, dict[str, float]]:
+    """The recorded joint angles (deg, 0.1° steps) at lift-off ("start") and placement ("end")."""
+    q = np.degrees(joint_angles_rad(m))
+    rows = {"start": phase.i_start, "end": phase.i_end}
+    return {e: {j: round(float(q[rows[e], i]), 1) for i, j in enumerate(JOINTS)} for e in ends}
+
+
+def extract_task(m: MeasuredLift, phase: LiftPhase | None = None, *, postures: tuple[str, ...] = (),
+                 body: str = "scaled", **overrides: Any) -> dict[str, Any]:
+    """The LiftSim task (plain JSON, validated) for the measured lift's lift phase; `postures`
+    and `body` as in the module docstring."""
     phase = phase or lift_phase(m)
     if m.box is None or m.box.depth_m is None or m.box.height_m is None:
         raise ValueError("box.mass_kg, box.depth_m and box.height_m are needed for a task")
@@ -120,18 +158,50 @@ def extract_task(m: MeasuredLift, phase: LiftPhase | None = None, **overrides: A
         box = (np.asarray(m.box_com, dtype=float) - origin)[phase.window]
         if path_enters(task_surfaces(parsed, -floor_y)["end"], box, parsed.box.depth, parsed.box.height):
             task["surfaces"] = "none"
+    if postures:
+        task["postures"] = recorded_postures(m, phase, tuple(postures))
+    if body == "recording":
+        if not isinstance(task["subject"], dict):
+            raise ValueError("subject.stature_m and subject.mass_kg are needed to scale a recording's body")
+        task["subject"] = {**task["subject"], "segments_m": segment_lengths_m(m, phase)}
     task.update(overrides)
-    return normalise_task(task)
+    task = normalise_task(task)
+    return fit_postures(task) if task.get("postures") else task
 
 
-def extraction_summary(m: MeasuredLift, phase: LiftPhase | None = None) -> dict[str, Any]:
-    """Lift phase, start/end posture (q, degrees) and the task, for reports and the API."""
+def fit_postures(task: dict[str, Any]) -> dict[str, Any]:
+    """The task with its recorded postures brought into its ranges of motion and the smallest
+    tolerance of POSTURE_TOLERANCES_DEG that holds them with the wrist targets (the widest when
+    none does: the API then names the disagreement)."""
+    body = task_body(task)
+    postures = {e: {j: min(max(v, body.joint_ranges_deg[j][0]), body.joint_ranges_deg[j][1]) for j, v in a.items()}
+                for e, a in task["postures"].items() if e in ("start", "end")}
+    for tol in POSTURE_TOLERANCES_DEG:
+        fitted = normalise_task({**task, "postures": {**postures, "tolerance_deg": tol}})
+        try:
+            check_postures(parse_task(fitted), body)
+            return fitted
+        except TaskUnreachable:
+            continue
+    return fitted
+
+
+def extraction_summary(m: MeasuredLift, phase: LiftPhase | None = None, **options: Any) -> dict[str, Any]:
+    """Lift phase, start/end posture (q, degrees) and the task (extract_task `options`), for
+    reports and the API."""
     phase = phase or lift_phase(m)
     q = np.degrees(joint_angles_rad(m))
-    return {
+    out = {
         "lift_phase": {"t_start_s": phase.t_start_s, "t_end_s": phase.t_end_s, "duration_s": phase.duration_s,
                        "i_start": phase.i_start, "i_end": phase.i_end, "traced": phase.traced},
         "start_posture_deg": {j: float(q[phase.i_start, i]) for i, j in enumerate(JOINTS)},
         "end_posture_deg": {j: float(q[phase.i_end, i]) for i, j in enumerate(JOINTS)},
-        "task": extract_task(m, phase),
+        "task": extract_task(m, phase, **options),
     }
+    if out["task"].get("postures"):
+        recorded = recorded_postures(m, phase, tuple(options.get("postures", ())))
+        out["postures_fitted"] = {
+            "tolerance_deg": out["task"]["postures"]["tolerance_deg"],
+            "moved_into_range": {f"{e}.{j}": {"recorded_deg": v, "used_deg": out["task"]["postures"][e][j]}
+                                 for e, a in recorded.items() for j, v in a.items() if v != out["task"]["postures"][e][j]}}
+    return out

@@ -5,6 +5,7 @@ it lies farther from the ankle than the fully stretched chain (shank + thigh + t
 arm + forearm), or if the box held there (at the task's grip) would sit below the floor
 (y = −ankle_height). It also refuses a task whose box at one end would sit inside the other
 end's surface (problem/surfaces.py: a box that cannot fit beneath the shelf it is lifted onto).
+Observed postures (task `postures`) are checked after the targets (problem/postures.py).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import math
 from liftsim.model.body import BodyModel
 from liftsim.problem.errors import TaskUnreachable
 from liftsim.problem.surfaces import surface_conflict
+from liftsim.problem.postures import check_postures
 from liftsim.problem.task import Task, parse_task, task_body
 
 CHAIN = ("shank", "thigh", "trunk", "upper_arm", "forearm")
@@ -48,3 +50,4 @@ def check_reach(task: Task | dict, body: BodyModel | None = None) -> None:
     conflict = surface_conflict(task, body.ankle_height)
     if conflict is not None:
         raise TaskUnreachable(*conflict)
+    check_postures(task, body)

@@ -101,7 +101,7 @@ def surfaces(result: dict[str, Any]) -> dict[str, dict[str, Any]]:
     for end, sf in derived.items():
         x_near = sf.edge_x if sf.kind != "floor" else sf.edge_x - task.box.depth / 2 - 0.05
         out[end] = {"kind": sf.kind, "height_m": sf.height_m, "x_m": (x_near + sf.far_x) / 2,
-                    "depth_m": sf.far_x - x_near, "obstacle": obstacle and sf.kind != "floor"}
+                    "depth_m": sf.far_x - x_near, "obstacle": obstacle and sf.obstacle}
     return out
 
 

@@ -4,8 +4,9 @@
       ▲                 │ ├──fail(retry, attempts left)──▶ queued
       └──release────────┘ ├──fail / lease lost for good──▶ failed
     cancel: queued|running ──▶ cancelled   (a running worker notices at its next heartbeat)
+    delete: any status ──▶ no row            (likewise; its result and scene go with it)
 
-Claims are one statement: ``UPDATE jobs SET ... WHERE id = (SELECT id ... LIMIT 1 FOR UPDATE
+Which job a claim takes is db/fair_share.py's (owners take turns). Claims are one statement: ``UPDATE jobs SET ... WHERE id = (SELECT id ... LIMIT 1 FOR UPDATE
 SKIP LOCKED) RETURNING ...`` on PostgreSQL; the same statement inside ``BEGIN IMMEDIATE`` on
 SQLite (the writer lock makes it atomic). ``attempts`` is incremented by every claim and is
 the lease's fencing token: heartbeats, progress and results are written only
@@ -23,9 +24,10 @@ import uuid
 from dataclasses import dataclass
 from typing import Any
 
-from sqlalchemy import and_, case, delete, func, or_, select, update
-from sqlalchemy.orm import Session, aliased
+from sqlalchemy import and_, case, delete, func, select, update
+from sqlalchemy.orm import Session
 
+from liftsim.db.fair_share import next_job
 from liftsim.db.models import Job, Result, utcnow
 from liftsim.db.status import ACTIVE_STATUSES, TERMINAL_STATUSES, JobStatus
 from liftsim.problem.structure import structure_key
@@ -160,9 +162,8 @@ def get_result(session: Session, job_id: str) -> Result | None:
 
 
 def claim(session: Session, worker_id: str, lease_seconds: float, prefer_structure: str | None = None) -> Claim | None:
-    """Take the oldest claimable job (preferring `prefer_structure`) in one statement.
+    """Take the next claimable job (db/fair_share.py: a fair share per owner) in one statement.
 
-    Claimable: queued, or running with an expired lease and attempts left (its worker died).
     Expired leases without attempts left are failed first. The caller commits at once."""
     now = utcnow()
     session.execute(
@@ -177,15 +178,7 @@ def claim(session: Session, worker_id: str, lease_seconds: float, prefer_structu
         )
         .execution_options(synchronize_session=False)
     )
-    cand = aliased(Job)  # the sub-select must not correlate with the UPDATE's own table
-    claimable = or_(
-        cand.status == JobStatus.queued,
-        and_(cand.status == JobStatus.running, cand.lease_expires_at < now, cand.attempts < cand.max_attempts),
-    )
-    order = [cand.created_at, cand.id]
-    if prefer_structure is not None:
-        order.insert(0, case((cand.structure_key == prefer_structure, 0), else_=1))
-    pick = select(cand.id).where(claimable).order_by(*order).limit(1).with_for_update(skip_locked=True)
+    pick = next_job(now, prefer_structure)
     row = session.execute(
         update(Job)
         .where(Job.id == pick.scalar_subquery())
@@ -290,3 +283,20 @@ def cancel(session: Session, job_id: str, owner: str | None = None) -> Job:
     if res.rowcount != 1:
         raise JobFinished(job_id, job.status)
     return job
+
+
+def delete_jobs(session: Session, owner: str, *, job_ids: list[str] | None = None, sweep_id: str | None = None) -> int:
+    """Remove `owner`'s jobs (by id, or every job of a sweep) with their results and scenes;
+    returns how many jobs went. A running job goes too, without being cancelled first: its
+    worker's next fenced write (the heartbeat) matches no row, so it stops the solve, and no
+    result it computes can be stored (`complete` updates no row, so inserts none)."""
+    if (job_ids is None) == (sweep_id is None):
+        raise ValueError("give job_ids or sweep_id")
+    jobs = select(Job.id).where(Job.owner == owner)
+    jobs = jobs.where(Job.id.in_(job_ids)) if job_ids is not None else jobs.where(Job.sweep_id == sweep_id)
+    ids = list(session.scalars(jobs))
+    if not ids:
+        return 0
+    session.execute(delete(Result).where(Result.job_id.in_(ids)).execution_options(synchronize_session=False))
+    res = session.execute(delete(Job).where(Job.id.in_(ids), Job.owner == owner).execution_options(synchronize_session=False))
+    return res.rowcount

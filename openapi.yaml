@@ -260,6 +260,38 @@ paths:
         '422':
           description: Unprocessable Content (errors[] names each bad field)
           content: *id001
+    delete:
+      tags:
+      - jobs
+      summary: Delete a job with its result and scene (a running one is stopped)
+      operationId: delete_job_api_v1_jobs__job_id__delete
+      security:
+      - APIKeyHeader: []
+      parameters:
+      - name: job_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Job Id
+      responses:
+        '204':
+          description: deleted
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Content (errors[] names each bad field)
+          content: *id001
   /api/v1/jobs/{job_id}/result:
     get:
       tags:
@@ -615,6 +647,38 @@ paths:
           content:
             application/json:
               schema: {}
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Content (errors[] names each bad field)
+          content: *id001
+    delete:
+      tags:
+      - analysis
+      summary: Delete a sweep and its jobs (results and scenes included)
+      operationId: delete_sweep_api_v1_sweeps__sweep_id__delete
+      security:
+      - APIKeyHeader: []
+      parameters:
+      - name: sweep_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Sweep Id
+      responses:
+        '204':
+          description: deleted
         '401':
           description: Unauthorized
           content:

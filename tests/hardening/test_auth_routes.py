@@ -77,12 +77,21 @@ def _routes(app) -> list[tuple[str, str]]:
     return sorted(out)
 
 
+def _fresh(world, collection: str, body: dict) -> str:
+    r = world["client"].post(collection, json=body, headers={"X-API-Key": ALICE})
+    assert r.status_code == 202, r.text
+    return r.json()["id"]
+
+
 def _request(world, method: str, path: str, key: str | None, *, for_cancel: bool = False):
     params = set(re.findall(r"{(\w+)}", path))
     unknown = params - {"job_id", "sweep_id", "measurement_id"}
     assert not unknown, f"{method} {path}: teach this test how to fill {unknown}"
     job = world["queued"] if path.endswith("/cancel") else world["done"][0]
-    url = path.replace("{job_id}", job).replace("{sweep_id}", world["sweep"]).replace("{measurement_id}", world["measurement"])
+    sweep = world["sweep"]
+    if method == "DELETE":  # a fresh job or sweep of alice's for each call: the shared ones stay
+        job, sweep = _fresh(world, "/api/v1/jobs", SEED_TASK), _fresh(world, "/api/v1/sweeps", SWEEP)
+    url = path.replace("{job_id}", job).replace("{sweep_id}", sweep).replace("{measurement_id}", world["measurement"])
     kw: dict = {"headers": {"X-API-Key": key} if key else {}}
     if path == "/api/v1/compare":
         kw["params"] = {"ids": ",".join(world["done"])}
@@ -162,3 +171,6 @@ def test_405_lists_every_method_of_the_resource(world) -> None:
     r = world["client"].request("DELETE", "/api/v1/jobs", headers={"X-API-Key": ALICE})
     assert r.status_code == 405
     assert {m.strip() for m in r.headers["allow"].split(",")} >= {"GET", "POST"}
+    r = world["client"].request("PUT", f"/api/v1/jobs/{world['done'][0]}", headers={"X-API-Key": ALICE})
+    assert r.status_code == 405
+    assert {m.strip() for m in r.headers["allow"].split(",")} == {"GET", "DELETE"}

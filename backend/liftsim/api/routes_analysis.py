@@ -159,6 +159,17 @@ def read_sweep(sweep_id: str, owner: OwnerDep, session: ReadDB):
             "structure_keys": spec.get("structure_keys"), "columns": list(ROW_COLUMNS), "rows": rows}
 
 
+@router.delete("/sweeps/{sweep_id}", status_code=204, summary="Delete a sweep and its jobs (results and scenes included)",
+               responses={204: {"description": "deleted"}, **problem_responses(401, 404)})
+def delete_sweep(sweep_id: str, owner: OwnerDep, settings: SettingsDep) -> Response:
+    with write_session(settings.database_url) as session:
+        try:
+            sweeps.delete(session, sweep_id, owner)
+        except sweeps.SweepNotFound:
+            raise ProblemError(404, f"no sweep {sweep_id}") from None
+    return Response(status_code=204)
+
+
 @router.get("/sweeps", summary="Your sweeps, newest first", responses=problem_responses(401))
 def list_sweeps(owner: OwnerDep, session: ReadDB, limit: Annotated[int, Query(ge=1, le=100)] = 20):
     newest, count = sweeps.newest(session, owner, limit)

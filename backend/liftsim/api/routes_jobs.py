@@ -1,4 +1,4 @@
-"""/api/v1/jobs: submit, list, read, result (ETag), scene, cancel. SSE lives in routes_events.py."""
+"""/api/v1/jobs: submit, list, read, result (ETag), scene, cancel, delete. SSE lives in routes_events.py."""
 
 from __future__ import annotations
 
@@ -207,3 +207,14 @@ def cancel_job(job_id: str, request: Request, owner: OwnerDep, settings: Setting
             raise ProblemError(409, f"job {job_id} already {exc.status}; only queued or running jobs can be cancelled") from None
         body = _public(request, session, job)
     return body
+
+
+@router.delete("/jobs/{job_id}", status_code=204, summary="Delete a job with its result and scene (a running one is stopped)",
+               responses={204: {"description": "deleted"}, **JOB_404})
+def delete_job(job_id: str, owner: OwnerDep, settings: SettingsDep) -> Response:
+    # a running job is deleted as it runs: its worker's next heartbeat finds no row and stops
+    # the solve, and nothing that worker computes afterwards is stored (db/queue.py, delete_jobs)
+    with write_session(settings.database_url) as session:
+        if queue.delete_jobs(session, owner, job_ids=[job_id]) == 0:
+            raise queue.JobNotFound(job_id)
+    return Response(status_code=204)

@@ -55,3 +55,13 @@ def newest(session: Session, owner: str, limit: int) -> tuple[list[Sweep], int]:
     """(the owner's `limit` newest sweeps, how many the owner has)."""
     sweeps = list(session.scalars(select(Sweep).where(Sweep.owner == owner).order_by(Sweep.created_at.desc()).limit(limit)))
     return sweeps, session.scalar(select(func.count()).select_from(Sweep).where(Sweep.owner == owner))
+
+
+def delete(session: Session, sweep_id: str, owner: str) -> int:
+    """Remove the sweep and its jobs (with their results and scenes); SweepNotFound as `get`.
+    Returns how many jobs went."""
+    sweep = get(session, sweep_id, owner)
+    n_jobs = queue.delete_jobs(session, owner, sweep_id=sweep_id)
+    session.delete(sweep)
+    session.flush()
+    return n_jobs

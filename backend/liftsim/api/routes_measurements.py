@@ -24,6 +24,7 @@ from liftsim.measure.compare import compare_lift
 from liftsim.measure.format import MeasuredLift
 from liftsim.measure.importers import read_any
 from liftsim.measure.task import extraction_summary, lift_phase
+from liftsim.problem.validation import error_text
 
 router = APIRouter(tags=["measurements"])
 SourceFormat = Literal["json", "csv", "trc", "mot", "sto", "c3d"]
@@ -63,7 +64,7 @@ def _public(row: Measurement) -> MeasurementPublic:
         task = s["task"]
         phase.update(start_posture_deg=s["start_posture_deg"], end_posture_deg=s["end_posture_deg"])
     except (ValueError, ValidationError) as exc:
-        err = str(exc).splitlines()[0][:300]
+        err = error_text(exc, max_chars=300)
     kin = next(k for k in ("points", "body_angle_deg", "joint_angles_deg") if getattr(m, k) is not None)
     base = f"/api/v1/measurements/{row.id}"
     return MeasurementPublic(

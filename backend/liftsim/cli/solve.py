@@ -19,14 +19,6 @@ def _fail(code: int, msg: str) -> int:
     return code
 
 
-def _first_error(exc) -> str:
-    errs = exc.errors()
-    e = errs[0]
-    field = ".".join(str(p) for p in e.get("loc", ())) or "task"
-    more = f" (and {len(errs) - 1} more)" if len(errs) > 1 else ""
-    return f"invalid task: {field}: {e.get('msg', 'invalid')}{more}"
-
-
 def summary(result: dict) -> str:
     s = result["solver"]
     lines = [
@@ -82,7 +74,9 @@ def solve_command(args) -> int:
     try:
         result = solve_task(data)
     except ValidationError as exc:
-        return _fail(EXIT_INVALID, _first_error(exc))
+        from liftsim.problem.validation import error_text
+
+        return _fail(EXIT_INVALID, f"invalid task: {error_text(exc, data)}")
     except TaskUnreachable as exc:
         return _fail(EXIT_UNREACHABLE, f"unreachable: {exc.field}: {exc}")
     except SolveFailed as exc:

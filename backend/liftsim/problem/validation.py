@@ -2,11 +2,15 @@
 
 One formatter for every input LiftSim validates: the API's request bodies (api/errors.py answers
 them as 422 problem documents) and sweep specs (sweep/spec.py, also used by `liftsim sweep`).
+`error_text` is the same as one line, for the texts that carry a refusal elsewhere: a job's
+`error` (worker/child.py), a measurement's `task_error`, the CLI's stderr.
 """
 
 from __future__ import annotations
 
 from typing import Any, Iterable
+
+from pydantic import ValidationError
 
 
 def field_path(loc: Iterable[Any], body: Any) -> str:
@@ -85,3 +89,20 @@ def validation_errors(errors: Iterable[dict[str, Any]], body: Any) -> list[dict[
         if msg not in seen.setdefault(path, []):
             seen[path].append(msg)
     return [{"field": f, "message": "; ".join(m)} for f, m in seen.items()]
+
+
+def error_text(exc: BaseException, body: Any = None, max_chars: int = 500) -> str:
+    """One line naming each bad field and why ("duration: Input should be greater than or equal to
+    0.3; start.x: ...") for a pydantic ValidationError, with the paths `validation_errors` gives
+    when `body` (the validated input) is known, else pydantic's locations without union tags.
+    Any other error: its own text. Whitespace runs (pydantic's line breaks) become one space."""
+    if isinstance(exc, ValidationError):
+        if body is not None:
+            errors = validation_errors(exc.errors(), body)
+        else:
+            errors = [{"field": ".".join(str(p) for p in e.get("loc", ()) if not (isinstance(p, str) and _is_tag(p))) or "body",
+                       "message": str(e.get("msg", "invalid"))} for e in exc.errors()]
+        text = "; ".join(f"{e['field']}: {e['message']}" for e in errors)
+    else:
+        text = str(exc) or type(exc).__name__
+    return " ".join(text.split())[:max_chars]

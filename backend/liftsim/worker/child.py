@@ -18,7 +18,10 @@ import time
 import traceback
 from typing import Any, Callable
 
+from pydantic import ValidationError
+
 from liftsim.problem.errors import SolveFailed, TaskUnreachable
+from liftsim.problem.validation import error_text
 from liftsim.scene import record_scene
 from liftsim.worker.messages import Failed, Progress, Ready, Scene, Solve, Solved, Stop
 
@@ -110,8 +113,11 @@ def child_main(conn, solve_function: str, parent_pid: int, warm_structure: str |
             _solve_one(conn, solve, msg.job_id, msg.task)
 
 
-def failure_reason(exc: Exception) -> str:
-    """A failed solve's job `error`: the unreachable field, the solver's reason, or the error."""
+def failure_reason(exc: Exception, task: dict | None = None) -> str:
+    """A failed solve's job `error`: the unreachable field, the solver's reason, the task's bad
+    fields (as the API's 422 names them), or the error."""
+    if isinstance(exc, ValidationError):
+        return f"invalid task: {error_text(exc, task)}"
     if isinstance(exc, TaskUnreachable):
         return f"task unreachable ({exc.field}): {exc}"
     if isinstance(exc, SolveFailed):
@@ -127,9 +133,9 @@ def _solve_one(conn, solve: Callable[..., dict], job_id: str, task: dict) -> Non
     try:
         result = solve(task, progress=progress)
     except Exception as exc:  # the parent records the reason; an engine error is not retried
-        if not isinstance(exc, (TaskUnreachable, SolveFailed)):
+        if not isinstance(exc, (TaskUnreachable, SolveFailed, ValidationError)):
             traceback.print_exc()
-        conn.send(Failed(job_id, failure_reason(exc)))
+        conn.send(Failed(job_id, failure_reason(exc, task)))
         return
     conn.send(Solved(job_id, to_json(result)))
     scene, error = None, None

@@ -94,3 +94,50 @@ def test_scene_still_shows_the_most_loaded_instant(result):
     peak = np.max(np.vstack(list(shares.values())), axis=0)
     assert t_still == result["trajectory"]["t"][int(np.argmax(peak))]
     assert svg.count("<circle") >= len(result["trajectory"]["points"])  # every joint drawn
+
+
+FORMULA = "=cmd|' /C calc'!A0"  # OWASP's CSV-injection example: runs calc when a spreadsheet opens it
+
+
+@pytest.mark.parametrize("text", [FORMULA, "+1+1", "-2+3", "@SUM(A1:A2)", "\t=1", "\r=1"])
+def test_text_that_begins_like_a_formula_is_quoted(text):
+    from liftsim.export.cells import neutralise
+
+    assert neutralise(text) == "'" + text
+
+
+@pytest.mark.parametrize("text", ["seed lift", "time", "knee_moment", "", "a=b", "'=already quoted"])
+def test_other_text_is_left_as_it_is(text):
+    from liftsim.export.cells import neutralise
+
+    assert neutralise(text) == text
+
+
+@pytest.mark.parametrize("name", [FORMULA, "  =1+1", "\t@SUM(1)"])
+def test_sto_title_never_starts_with_a_formula(result, name):
+    first = to_sto({**result, "task": {**result["task"], "name": name}}).split("\n")[0]
+    assert first.startswith("'") and first[1] in "=@" and first.endswith("(LiftSim: joint angles and net joint moments)")
+
+
+def test_csv_and_sto_column_names_never_start_with_a_formula(result):
+    """Column names come from the result's joint keys: one that begins like a formula is quoted."""
+    traj = result["trajectory"]
+    evil = "=HYPERLINK(\"http://x\")"
+    traj = {**traj, "joint_angles_deg": {**traj["joint_angles_deg"], evil: traj["t"]},
+            "joint_torques_Nm": {**traj["joint_torques_Nm"], evil: traj["t"]}}
+    rows = list(csv.reader(io.StringIO(to_csv({**result, "trajectory": traj}, labels=True))))
+    assert f"'{evil}_angle_deg" in rows[0] and not any(cell.startswith("=") for cell in rows[0] + rows[1])
+    lines = to_sto({**result, "trajectory": traj}).split("\n")
+    cols = lines[lines.index("endheader") + 1].split("\t")
+    assert f"'{evil}" in cols and not any(c.startswith("=") for c in cols)
+    assert float(rows[2][0]) == 0.0  # numbers stay numbers (a negative one is not quoted)
+    assert any(cell.startswith("-") for row in rows[2:] for cell in row)
+
+
+def test_report_shows_the_name_quoted(result):
+    from html import escape
+
+    html = report_html({**result, "task": {**result["task"], "name": FORMULA}})
+    raw = escape(FORMULA)
+    assert html.count(raw) == 2  # <title> and <h1>
+    assert html.count(escape("'") + raw) == 2  # each time after the quote

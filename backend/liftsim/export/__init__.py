@@ -9,6 +9,7 @@ import csv
 import io
 from typing import Any
 
+from liftsim.export.cells import neutralise
 from liftsim.export.columns import csv_entry
 from liftsim.export.report import report_html
 
@@ -52,9 +53,9 @@ def to_csv(result: dict[str, Any], labels: bool = False) -> str:
     cols = csv_columns(result)
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow([name for name, _ in cols])
+    w.writerow([neutralise(name) for name, _ in cols])
     if labels:
-        w.writerow([f"{e['label']} ({e['unit']})" if e["unit"] else e["label"]
+        w.writerow([neutralise(f"{e['label']} ({e['unit']})" if e["unit"] else e["label"])
                     for e in (csv_entry(name) for name, _ in cols)])
     for i in range(len(cols[0][1])):
         w.writerow([repr(float(values[i])) for _, values in cols])
@@ -73,9 +74,9 @@ def to_sto(result: dict[str, Any]) -> str:
     n = len(traj["t"])
     name = (result.get("task") or {}).get("name") or "liftsim"
     # the title is the header's first line: no control or line-break character may split it
-    name = " ".join("".join(c if c.isprintable() else " " for c in str(name)).split())
+    name = neutralise(" ".join("".join(c if c.isprintable() else " " for c in str(name)).split()))
     lines = [f"{name} (LiftSim: joint angles and net joint moments)", "version=1",
-             f"nRows={n}", f"nColumns={len(names)}", "inDegrees=yes", "endheader", "\t".join(names)]
+             f"nRows={n}", f"nColumns={len(names)}", "inDegrees=yes", "endheader", "\t".join(map(neutralise, names))]
     for i in range(n):
         lines.append("\t".join(f"{float(col[i]):.8g}" for col in data))
     return "\n".join(lines) + "\n"

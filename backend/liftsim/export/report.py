@@ -9,6 +9,7 @@ import json
 from html import escape
 from typing import Any
 
+from liftsim.export.cells import neutralise
 from liftsim.export.columns import display, heading, level
 from liftsim.export.report_figures import assumptions_paragraph, posture_strip_svg, scene_still_svg, workplace_rows
 from liftsim.export.svg import line_plot
@@ -59,7 +60,7 @@ def _task_items(task: dict[str, Any]) -> list[tuple[str, str]]:
 
 
 def _task_rows(task: dict[str, Any]) -> str:
-    return "".join(f"<tr><th>{escape(k)}</th><td>{escape(str(v))}</td></tr>" for k, v in _task_items(task))
+    return _rows(_task_items(task))
 
 
 def _task_line(task: dict[str, Any]) -> str:
@@ -69,7 +70,8 @@ def _task_line(task: dict[str, Any]) -> str:
 
 
 def _rows(rows: list[tuple[str, str]]) -> str:
-    return "".join(f"<tr><th>{escape(k)}</th><td>{escape(str(v))}</td></tr>" for k, v in rows)
+    # cells a reader may paste into a spreadsheet start with no formula (export/cells.py)
+    return "".join(f"<tr><th>{escape(neutralise(k))}</th><td>{escape(neutralise(str(v)))}</td></tr>" for k, v in rows)
 
 
 def _niosh_table(n: dict[str, Any]) -> str:
@@ -166,11 +168,12 @@ def report_html(result: dict[str, Any]) -> str:
               f"({escape(str(solver.get('status')))}, {solver.get('iterations')} iterations, "
               f"objective {_f(solver.get('objective'), '.4g')}, solve {_f(solver.get('solve_time_s'), '.2f')} s)")
     still_svg, still_t = scene_still_svg(result)
+    name = escape(neutralise(str(task.get("name", "lift"))))
     return f"""<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>LiftSim report: {escape(str(task.get('name', 'lift')))}</title>
+<html lang="en"><head><meta charset="utf-8"><title>LiftSim report: {name}</title>
 <style>{CSS}</style></head>
 <body>
-<h1>LiftSim report: {escape(str(task.get('name', 'lift')))}</h1>
+<h1>LiftSim report: {name}</h1>
 <p>Predicted lift, solver {status}.</p>
 <div class="top"><div><h2>Task in workplace terms</h2><table>{_rows(workplace_rows(result))}</table>
 <p class="note">As entered (model frame, wrist from the ankle joint): {_task_line(task)}</p></div>

@@ -2042,21 +2042,28 @@ components:
       properties:
         length:
           type: number
-          exclusiveMinimum: 0.0
+          maximum: 1.0
+          minimum: 0.05
           title: Length
+          description: m
         mass:
           type: number
-          exclusiveMinimum: 0.0
+          maximum: 100.0
+          minimum: 0.5
           title: Mass
+          description: kg
         com:
           type: number
+          maximum: 1.0
           minimum: 0.0
           title: Com
           description: m from the segment's chain-proximal joint
         inertia:
           type: number
-          exclusiveMinimum: 0.0
+          maximum: 10.0
+          minimum: 0.001
           title: Inertia
+          description: kg m², about the segment's COM
       additionalProperties: false
       type: object
       required:

@@ -27,9 +27,8 @@ def _f(lo: float, hi: float, *, lo_open: bool = False, hi_open: bool = False) ->
                      allow_nan=False, allow_infinity=False)
 
 
-positive = _f(0, 1e6, lo_open=True)
-segment = st.fixed_dictionaries({"length": positive, "mass": positive,
-                                 "com": _f(0, 1e6), "inertia": positive})
+segment = st.fixed_dictionaries({"length": _f(0.05, 1.0), "mass": _f(0.5, 100),
+                                 "com": _f(0, 1.0), "inertia": _f(1e-3, 10)})
 SEGMENTS = ("shank", "thigh", "trunk", "upper_arm", "forearm", "head")
 
 subjects = st.one_of(
@@ -104,10 +103,10 @@ NUMERIC_FIELDS: list[tuple[tuple[str, ...], float | None, bool, float | None, bo
     (("ergonomics", "asymmetry_deg"), 0, False, 180, False, {"ergonomics": {}}),
     (("subject", "stature_m"), 1.2, False, 2.2, False, _SCALED),
     (("subject", "mass_kg"), 30, False, 160, False, _SCALED),
-    (("subject", "segments", "thigh", "length"), 0, True, None, False, _EXPLICIT),
-    (("subject", "segments", "trunk", "mass"), 0, True, None, False, _EXPLICIT),
-    (("subject", "segments", "forearm", "com"), 0, False, None, False, _EXPLICIT),
-    (("subject", "segments", "head", "inertia"), 0, True, None, False, _EXPLICIT),
+    (("subject", "segments", "thigh", "length"), 0.05, False, 1.0, False, _EXPLICIT),
+    (("subject", "segments", "trunk", "mass"), 0.5, False, 100, False, _EXPLICIT),
+    (("subject", "segments", "forearm", "com"), 0, False, 1.0, False, _EXPLICIT),
+    (("subject", "segments", "head", "inertia"), 1e-3, False, 10, False, _EXPLICIT),
     (("subject", "heel_x"), -0.2, False, 0, True, _EXPLICIT),
     (("subject", "toe_x"), 0, True, 0.4, False, _EXPLICIT),
     (("objective", "weights", "dynamic_effort"), 0, False, 1e3, False, _WEIGHTS),

@@ -61,3 +61,30 @@ def test_explicit_subject_heel_behind_the_ankle_and_toe_ahead(feet, bad):
 def test_explicit_subject_with_a_plausible_foot_is_accepted():
     task = parse_task({**SEED_TASK, "subject": {"segments": SEED_SEGMENTS, "heel_x": -0.05, "toe_x": 0.2}})
     assert (task.subject.heel_x, task.subject.toe_x) == (-0.05, 0.2)
+
+
+SEGMENT_FIELDS = ("length", "mass", "com", "inertia")
+
+
+@pytest.mark.parametrize("field", SEGMENT_FIELDS)
+@pytest.mark.parametrize("value", [1e308, -1e308, 10**30, 1e-308, 0.0])
+def test_explicit_segments_are_bounded_to_a_human_body(field, value):
+    if field == "com" and value in (1e-308, 0.0):
+        pytest.skip("a COM at the proximal joint is allowed")
+    segments = {**SEED_SEGMENTS, "trunk": {**SEED_SEGMENTS["trunk"], field: value}}
+    assert _fields({**SEED_TASK, "subject": {"segments": segments}}) == {f"subject.segments.trunk.{field}"}
+
+
+def test_every_published_body_fits_the_segment_bounds():
+    """The bounds hold every segment of the seed's Table 3 and of both scaled tables at the ends
+    of the allowed stature and mass ranges, given as an explicit subject."""
+    import itertools
+
+    from liftsim.model.subjects import body_for_subject
+
+    bodies = [body_for_subject("seed")] + [
+        body_for_subject({"stature_m": h, "mass_kg": m, "table": t})
+        for h, m, t in itertools.product((1.2, 2.2), (30.0, 160.0), ("de_leva_1996", "winter_2009"))]
+    for body in bodies:
+        segments = {s.name: {f: getattr(s, f) for f in SEGMENT_FIELDS} for s in body.segments}
+        parse_task({**SEED_TASK, "subject": {"segments": segments}})

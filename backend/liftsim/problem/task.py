@@ -13,9 +13,6 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 
 from liftsim.model.subjects import body_for_subject
 
-Finite = Annotated[float, Field(allow_inf_nan=False)]
-Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 DURATION_MIN_S, DURATION_MAX_S = 0.3, 10.0
 
 
@@ -36,10 +33,13 @@ class Point(_Strict):
 
 
 class SegmentSpec(_Strict):
-    length: Positive
-    mass: Positive
-    com: Annotated[float, Field(ge=0, allow_inf_nan=False, description="m from the segment's chain-proximal joint")]
-    inertia: Positive
+    # A human segment (docs/api.md, "Task bounds"): the published tables scaled over the allowed
+    # statures and masses, and the seed's Table 3, give 0.12-0.66 m, 1.3-80 kg, COM 0.06-0.37 m
+    # and 0.004-4.1 kg m²; these bounds leave room around them and keep 1e308 out.
+    length: Annotated[float, Field(ge=0.05, le=1.0, allow_inf_nan=False, description="m")]
+    mass: Annotated[float, Field(ge=0.5, le=100, allow_inf_nan=False, description="kg")]
+    com: Annotated[float, Field(ge=0, le=1.0, allow_inf_nan=False, description="m from the segment's chain-proximal joint")]
+    inertia: Annotated[float, Field(ge=1e-3, le=10, allow_inf_nan=False, description="kg m², about the segment's COM")]
 
 
 class ScaledSubject(_Strict):

@@ -63,13 +63,32 @@ def _set(task: dict[str, Any], path: str, value: Any) -> None:
     node[parts[-1]] = value
 
 
+def _short(value: Any) -> str:
+    """repr of a value for an error message, shortened when long (a 400-digit integer)."""
+    text = repr(value)
+    return text if len(text) <= 40 else f"{text[:20]}... ({len(text)} characters)"
+
+
+def _point_text(point: dict[str, Any]) -> str:
+    return "{" + ", ".join(f"{p!r}: {_short(v)}" for p, v in point.items()) + "}"
+
+
+def _finite_number(v: Any) -> bool:
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        return False
+    try:
+        return math.isfinite(v)
+    except OverflowError:  # an integer beyond every float (JSON allows 10**400)
+        return False
+
+
 def _grid_values(values: Any) -> list[float]:
     """One grid axis: a non-empty list of distinct finite numbers."""
     if not isinstance(values, list) or not values:
         raise PydanticCustomError("sweep_values", "expected a non-empty list of numbers")
-    bad = [v for v in values if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)]
+    bad = [v for v in values if not _finite_number(v)]
     if bad:
-        raise PydanticCustomError("sweep_values", "values must be finite numbers, got {bad}", {"bad": repr(bad[0])})
+        raise PydanticCustomError("sweep_values", "values must be finite numbers, got {bad}", {"bad": _short(bad[0])})
     if len(set(values)) != len(values):
         raise PydanticCustomError("sweep_values", "values repeat")
     return list(values)
@@ -153,7 +172,7 @@ def expand(spec: Any, max_points: int = DEFAULT_MAX_POINTS, check_reach: bool = 
                 loc = _input_path(err.get("loc", ()), task)
                 culprit = next((p for p in paths if loc == p or loc.startswith(p + ".") or p.startswith(loc + ".")), None)
                 fld = f"grid.{culprit}" if culprit else f"base_task.{loc}"
-                msg = f"at point {point}: {err.get('msg')}"
+                msg = f"at point {_point_text(point)}: {err.get('msg')}"
                 if not any(e["field"] == fld and e["message"] == msg for e in errors):
                     errors.append({"field": fld, "message": msg})
             continue
@@ -162,7 +181,7 @@ def expand(spec: Any, max_points: int = DEFAULT_MAX_POINTS, check_reach: bool = 
             if problem is not None:
                 fld, msg = problem
                 culprit = next((p for p in paths if p.split(".")[0] == fld), None)
-                errors.append({"field": f"grid.{culprit}" if culprit else fld, "message": f"at point {point}: {msg}"})
+                errors.append({"field": f"grid.{culprit}" if culprit else fld, "message": f"at point {_point_text(point)}: {msg}"})
                 continue
         points.append(SweepPoint(index=i, point=point, task=parsed.model_dump(mode="json"), grid_index=idx))
     if errors:

@@ -899,16 +899,25 @@ export interface components {
         };
         /** SegmentSpec */
         SegmentSpec: {
-            /** Length */
+            /**
+             * Length
+             * @description m
+             */
             length: number;
-            /** Mass */
+            /**
+             * Mass
+             * @description kg
+             */
             mass: number;
             /**
              * Com
              * @description m from the segment's chain-proximal joint
              */
             com: number;
-            /** Inertia */
+            /**
+             * Inertia
+             * @description kg m², about the segment's COM
+             */
             inertia: number;
         };
         /** SolverInfo */

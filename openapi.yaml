@@ -540,8 +540,28 @@ paths:
           application/json:
             schema:
               type: object
-              additionalProperties: true
+              additionalProperties: false
               description: '{base_task, grid: {dotted.path: [numbers]}, name?}'
+              required:
+              - base_task
+              - grid
+              properties:
+                base_task:
+                  $ref: '#/components/schemas/Task'
+                grid:
+                  type: object
+                  minProperties: 1
+                  description: dotted path of a numeric task field → its values
+                  additionalProperties:
+                    type: array
+                    minItems: 1
+                    items:
+                      type: number
+                name:
+                  anyOf:
+                  - type: string
+                    maxLength: 200
+                  - type: 'null'
               title: Spec
             examples:
               mass_by_height:

@@ -32,6 +32,18 @@ _SWEEP_EXAMPLE = {
     "grid": {"box.mass": [5, 10, 15], "end.y": [1.0, 1.2, 1.4]},
 }
 
+# The body's shape for the API document (and the fuzz tests that read it); the route reads a
+# plain object so that sweep/spec.py checks it and names each bad field as `grid.<path>`.
+_SWEEP_SCHEMA = {
+    "additionalProperties": False, "required": ["base_task", "grid"],
+    "properties": {
+        "base_task": {"$ref": "#/components/schemas/Task"},
+        "grid": {"type": "object", "minProperties": 1, "description": "dotted path of a numeric task field → its values",
+                 "additionalProperties": {"type": "array", "minItems": 1, "items": {"type": "number"}}},
+        "name": {"anyOf": [{"type": "string", "maxLength": 200}, {"type": "null"}]},
+    },
+}
+
 
 class _LRU:
     """Small per-process cache keyed by (job_id, etag): a stored result never changes."""
@@ -102,7 +114,8 @@ def compare_results(owner: OwnerDep, session: ReadDB,
              responses={202: {"description": "queued; Location names the sweep"}, **problem_responses(401, 413, 422, 429)})
 def create_sweep(request: Request, owner: OwnerDep, settings: SettingsDep,
                  spec: Annotated[dict[str, Any], Body(openapi_examples={"mass_by_height": {"value": _SWEEP_EXAMPLE}},
-                                                      description="{base_task, grid: {dotted.path: [numbers]}, name?}")]):
+                                                      description="{base_task, grid: {dotted.path: [numbers]}, name?}",
+                                                      json_schema_extra=_SWEEP_SCHEMA)]):
     try:
         points = expand(spec, max_points=settings.max_sweep_points)
     except SweepError as exc:

@@ -1889,7 +1889,12 @@ export interface operations {
         requestBody: {
             content: {
                 "application/json": {
-                    [key: string]: unknown;
+                    base_task: components["schemas"]["Task"];
+                    /** @description dotted path of a numeric task field → its values */
+                    grid: {
+                        [key: string]: number[];
+                    };
+                    name?: string | null;
                 };
             };
         };

@@ -260,6 +260,38 @@ paths:
         '422':
           description: Unprocessable Content (errors[] names each bad field)
           content: *id001
+    delete:
+      tags:
+      - jobs
+      summary: Delete a job with its result and scene (a running one is stopped)
+      operationId: delete_job_api_v1_jobs__job_id__delete
+      security:
+      - APIKeyHeader: []
+      parameters:
+      - name: job_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Job Id
+      responses:
+        '204':
+          description: deleted
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Content (errors[] names each bad field)
+          content: *id001
   /api/v1/jobs/{job_id}/result:
     get:
       tags:
@@ -508,8 +540,28 @@ paths:
           application/json:
             schema:
               type: object
-              additionalProperties: true
+              additionalProperties: false
               description: '{base_task, grid: {dotted.path: [numbers]}, name?}'
+              required:
+              - base_task
+              - grid
+              properties:
+                base_task:
+                  $ref: '#/components/schemas/Task'
+                grid:
+                  type: object
+                  minProperties: 1
+                  description: dotted path of a numeric task field → its values
+                  additionalProperties:
+                    type: array
+                    minItems: 1
+                    items:
+                      type: number
+                name:
+                  anyOf:
+                  - type: string
+                    maxLength: 200
+                  - type: 'null'
               title: Spec
             examples:
               mass_by_height:
@@ -615,6 +667,38 @@ paths:
           content:
             application/json:
               schema: {}
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Content (errors[] names each bad field)
+          content: *id001
+    delete:
+      tags:
+      - analysis
+      summary: Delete a sweep and its jobs (results and scenes included)
+      operationId: delete_sweep_api_v1_sweeps__sweep_id__delete
+      security:
+      - APIKeyHeader: []
+      parameters:
+      - name: sweep_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Sweep Id
+      responses:
+        '204':
+          description: deleted
         '401':
           description: Unauthorized
           content:
@@ -2097,21 +2181,28 @@ components:
       properties:
         length:
           type: number
-          exclusiveMinimum: 0.0
+          maximum: 1.0
+          minimum: 0.05
           title: Length
+          description: m
         mass:
           type: number
-          exclusiveMinimum: 0.0
+          maximum: 100.0
+          minimum: 0.5
           title: Mass
+          description: kg
         com:
           type: number
+          maximum: 1.0
           minimum: 0.0
           title: Com
           description: m from the segment's chain-proximal joint
         inertia:
           type: number
-          exclusiveMinimum: 0.0
+          maximum: 10.0
+          minimum: 0.001
           title: Inertia
+          description: kg m², about the segment's COM
       additionalProperties: false
       type: object
       required:

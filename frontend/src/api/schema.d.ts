@@ -92,7 +92,8 @@ export interface paths {
         get: operations["read_job_api_v1_jobs__job_id__get"];
         put?: never;
         post?: never;
-        delete?: never;
+        /** Delete a job with its result and scene (a running one is stopped) */
+        delete: operations["delete_job_api_v1_jobs__job_id__delete"];
         options?: never;
         head?: never;
         patch?: never;
@@ -212,7 +213,8 @@ export interface paths {
         get: operations["read_sweep_api_v1_sweeps__sweep_id__get"];
         put?: never;
         post?: never;
-        delete?: never;
+        /** Delete a sweep and its jobs (results and scenes included) */
+        delete: operations["delete_sweep_api_v1_sweeps__sweep_id__delete"];
         options?: never;
         head?: never;
         patch?: never;
@@ -941,16 +943,25 @@ export interface components {
         };
         /** SegmentSpec */
         SegmentSpec: {
-            /** Length */
+            /**
+             * Length
+             * @description m
+             */
             length: number;
-            /** Mass */
+            /**
+             * Mass
+             * @description kg
+             */
             mass: number;
             /**
              * Com
              * @description m from the segment's chain-proximal joint
              */
             com: number;
-            /** Inertia */
+            /**
+             * Inertia
+             * @description kg m², about the segment's COM
+             */
             inertia: number;
         };
         /** SolverInfo */
@@ -1556,6 +1567,53 @@ export interface operations {
             };
         };
     };
+    delete_job_api_v1_jobs__job_id__delete: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                job_id: string;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description deleted */
+            204: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
+            };
+            /** @description Unauthorized */
+            401: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description Not Found */
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description Unprocessable Content (errors[] names each bad field) */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+        };
+    };
     read_result_api_v1_jobs__job_id__result_get: {
         parameters: {
             query?: never;
@@ -1895,7 +1953,12 @@ export interface operations {
         requestBody: {
             content: {
                 "application/json": {
-                    [key: string]: unknown;
+                    base_task: components["schemas"]["Task"];
+                    /** @description dotted path of a numeric task field → its values */
+                    grid: {
+                        [key: string]: number[];
+                    };
+                    name?: string | null;
                 };
             };
         };
@@ -1966,6 +2029,53 @@ export interface operations {
                 content: {
                     "application/json": unknown;
                 };
+            };
+            /** @description Unauthorized */
+            401: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description Not Found */
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description Unprocessable Content (errors[] names each bad field) */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+        };
+    };
+    delete_sweep_api_v1_sweeps__sweep_id__delete: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                sweep_id: string;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description deleted */
+            204: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
             };
             /** @description Unauthorized */
             401: {

@@ -50,6 +50,16 @@ class Settings(BaseSettings):
     max_streams_per_user: int = Field(300, ge=1, description="open event streams per owner per API process before "
                                       "GET .../events answers 429")
     max_sweep_points: int = Field(200, ge=1, description="largest sweep grid accepted")
+    max_measurements_per_user: int = Field(200, ge=1, description="stored measurements per owner before an upload "
+                                           "answers 429")
+    max_measurement_bytes_per_user: int = Field(200_000_000, ge=1, description="stored measurement data per owner "
+                                                "(bytes of compact JSON) before an upload answers 413")
+
+    # Upload parsing (api/parsing.py): worker processes, each parse within a time and memory budget
+    upload_parse_workers: int = Field(2, ge=1, description="processes parsing uploaded recordings")
+    upload_parse_timeout_s: float = Field(10.0, gt=0, description="longest parse of one upload before it is refused (422)")
+    upload_parse_memory_mb: int = Field(1024, ge=0, description="memory one parse may add to its worker (0: no limit)")
+    max_c3d_cells: int = Field(10_000_000, ge=1, description="declared C3D frames x markers read at most")
 
     # `liftsim run`
     workers: int = Field(2, ge=0, description="worker processes started by `liftsim run`")

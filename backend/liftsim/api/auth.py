@@ -46,14 +46,23 @@ class KeyStore:
         return found
 
     # Signed, expiring URLs for resources a browser loads without headers (the viser client
-    # fetches scene.viser itself). Same secret on every API process sharing the key list.
-    def sign(self, owner: str, job_id: str, ttl_s: int = 3600) -> str:
-        expires = int(time.time()) + ttl_s
-        mac = hmac.new(self._secret, f"{owner}\0{job_id}\0{expires}".encode(), hashlib.sha256).hexdigest()[:32]
-        return f"{expires}.{mac}"
+    # fetches scene.viser itself). Same secret on every API process sharing the key list. A token
+    # names exactly the jobs it opens: one job (its scene), or a job and its ghost (the compare
+    # scene); the MAC covers the whole list, so a one-job token never opens a pair.
+    @staticmethod
+    def _resource(job_id: str, ghost: str | None) -> str:
+        return job_id if ghost is None else f"{job_id}\0ghost\0{ghost}"
 
-    def verify(self, token: str, job_id: str) -> str | None:
-        """The owner a scene token was issued to, if it is valid for `job_id` and unexpired."""
+    def _mac(self, owner: str, resource: str, expires: int) -> str:
+        return hmac.new(self._secret, f"{owner}\0{resource}\0{expires}".encode(), hashlib.sha256).hexdigest()[:32]
+
+    def sign(self, owner: str, job_id: str, ttl_s: int = 3600, ghost: str | None = None) -> str:
+        expires = int(time.time()) + ttl_s
+        return f"{expires}.{self._mac(owner, self._resource(job_id, ghost), expires)}"
+
+    def verify(self, token: str, job_id: str, ghost: str | None = None) -> str | None:
+        """The owner a scene token was issued to, if it is valid for exactly `job_id` (and `ghost`,
+        when given) and unexpired."""
         try:
             expires_s, mac = token.split(".", 1)
             expires = int(expires_s)
@@ -62,9 +71,9 @@ class KeyStore:
         if expires < time.time():
             return None
         owners = [LOCAL_OWNER] if self.open_mode else [name for name, _ in self._entries]
+        resource = self._resource(job_id, ghost)
         found = None
         for owner in owners:
-            want = hmac.new(self._secret, f"{owner}\0{job_id}\0{expires}".encode(), hashlib.sha256).hexdigest()[:32]
-            if hmac.compare_digest(want, mac):
+            if hmac.compare_digest(self._mac(owner, resource, expires), mac):
                 found = owner
         return found

@@ -12,6 +12,7 @@ from fastapi.responses import JSONResponse
 from sqlalchemy import and_, func, or_, select
 from sqlalchemy.exc import IntegrityError
 
+from liftsim.api.content_type import json_body
 from liftsim.api.deps import KeysDep, OwnerDep, ReadDB, SettingsDep, api_key_header
 from liftsim.api.errors import ProblemError, problem_responses, validation_problem
 from liftsim.api.schemas import JobPublic, JobsPublic, JobStatus, job_public, job_view, job_views
@@ -49,8 +50,9 @@ def _public(request: Request, session, job: Job) -> JobPublic:
     responses={
         200: {"model": JobPublic, "description": "Idempotency-Key replay: the job created earlier with this key and task"},
         202: {"description": "Queued; Location names the job", "headers": {"Location": {"schema": {"type": "string"}}}},
-        **problem_responses(401, 413, 422, 429),
+        **problem_responses(401, 413, 415, 422, 429),
     },
+    dependencies=[Depends(json_body)],
 )
 def submit_job(
     task: Task,

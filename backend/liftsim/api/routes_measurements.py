@@ -1,29 +1,35 @@
-"""/api/v1/measurements: upload a measured lift, read it, make its task, compare it with a job.
+"""/api/v1/measurements: upload a measured lift, list, read, delete it, make its task, compare it with a job.
 
 Owner scoping as in routes_jobs: another owner's measurement is a 404, never a 403. The format
-and the importers are described in docs/measurements.md.
+and the importers are described in docs/measurements.md. Uploads are parsed in worker processes
+(api/parsing.py); listings read the summary stored at upload, never the recording.
 """
 
 from __future__ import annotations
 
-import json
 import uuid
 from typing import Annotated, Any, Literal
 
-from fastapi import APIRouter, Query, Request
+from fastapi import APIRouter, Query, Request, Response
+from fastapi.concurrency import run_in_threadpool
+from fastapi.responses import JSONResponse
 from pydantic import BaseModel, Field, ValidationError
 from sqlalchemy import func, select
+from sqlalchemy.orm import defer
 
+from liftsim.api.content_type import UPLOAD_TYPES, require_media_type
 from liftsim.api.deps import OwnerDep, ReadDB, SettingsDep
-from liftsim.api.errors import ProblemError, problem_responses, validation_errors, validation_problem
+from liftsim.api.errors import ProblemError, problem_responses, validation_problem
+from liftsim.api.parsing import ParseRefused, parse_upload_bounded
+from liftsim.api.routes_analysis import _result_or_404
 from liftsim.api.schemas import iso
 from liftsim.db.engine import write_session
+from liftsim.db.measurements import QuotaExceeded, delete_owned, insert_within_quota, summary_columns
 from liftsim.db.models import Measurement
-from liftsim.api.routes_analysis import _result_or_404
 from liftsim.measure.compare import compare_lift
 from liftsim.measure.format import MeasuredLift
-from liftsim.measure.importers import read_any
-from liftsim.measure.task import extraction_summary, lift_phase
+from liftsim.measure.task import ExtractionError, extraction_summary
+from liftsim.problem.validation import validation_errors
 
 router = APIRouter(tags=["measurements"])
 SourceFormat = Literal["json", "csv", "trc", "mot", "sto", "c3d"]
@@ -33,9 +39,11 @@ M404 = problem_responses(401, 404)
 class MeasurementPublic(BaseModel):
     id: str
     name: str
+    source: str | None = Field(None, description="where the recording comes from (the file's own `source`)")
     source_format: SourceFormat
     created_at: str
     n_samples: int
+    duration_s: float = Field(description="last sample time less the first")
     t_span_s: list[float] = Field(description="[first, last] sample time")
     kinematics: Literal["points", "body_angle_deg", "joint_angles_deg"]
     has_box_com: bool
@@ -54,31 +62,34 @@ class MeasurementsPublic(BaseModel):
 
 
 def _public(row: Measurement) -> MeasurementPublic:
-    m = MeasuredLift.model_validate(row.data)
-    phase, task, err = None, None, None
-    try:
-        ph = lift_phase(m)
-        phase = {"t_start_s": ph.t_start_s, "t_end_s": ph.t_end_s, "duration_s": ph.duration_s, "traced": ph.traced}
-        s = extraction_summary(m, ph)
-        task = s["task"]
-        phase.update(start_posture_deg=s["start_posture_deg"], end_posture_deg=s["end_posture_deg"])
-    except (ValueError, ValidationError) as exc:
-        err = str(exc).splitlines()[0][:300]
-    kin = next(k for k in ("points", "body_angle_deg", "joint_angles_deg") if getattr(m, k) is not None)
+    """From the columns stored at upload: never reads `data`."""
+    s = row.summary
     base = f"/api/v1/measurements/{row.id}"
     return MeasurementPublic(
-        id=row.id, name=row.name, source_format=row.source_format, created_at=iso(row.created_at),
-        n_samples=len(m.t_s), t_span_s=[m.t_s[0], m.t_s[-1]], kinematics=kin, has_box_com=m.box_com is not None,
-        has_force_plate=m.cop_x_m is not None or m.grf_N is not None, subject=m.subject.model_dump(),
-        box=m.box.model_dump() if m.box else None, lift_phase=phase, task=task, task_error=err,
+        id=row.id, name=row.name, source=row.source, source_format=row.source_format, created_at=iso(row.created_at),
+        n_samples=row.n_samples, duration_s=row.duration_s, t_span_s=s["t_span_s"], kinematics=s["kinematics"],
+        has_box_com=s["has_box_com"], has_force_plate=s["has_force_plate"], subject=s["subject"], box=s["box"],
+        lift_phase=s["lift_phase"], task=s["task"], task_error=s["task_error"],
         links={"self": base, "data": f"{base}/data", "task": f"{base}/task", "compare": f"{base}/compare?job_id="})
 
 
-def _get(session, measurement_id: str, owner: str) -> Measurement:
-    row = session.get(Measurement, measurement_id)
-    if row is None or row.owner != owner:
+def _get(session, measurement_id: str, owner: str, with_data: bool = False) -> Measurement:
+    stmt = select(Measurement).where(Measurement.id == measurement_id, Measurement.owner == owner)
+    row = session.scalars(stmt if with_data else stmt.options(defer(Measurement.data))).first()
+    if row is None:
         raise ProblemError(404, f"no measurement {measurement_id}")
     return row
+
+
+def _lift(row: Measurement) -> MeasuredLift:
+    """The stored recording, re-validated: one stored by an older release with values this one
+    refuses is a 422 naming them, never a 500."""
+    try:
+        return MeasuredLift.model_validate(row.data)
+    except ValidationError as exc:
+        errors = validation_errors(exc.errors(), row.data)
+        raise ProblemError(422, f"the stored recording does not pass validation: {errors[0]['field']}: "
+                           f"{errors[0]['message']}"[:500], errors=errors) from None
 
 
 _UPLOAD_BODY = {
@@ -95,7 +106,7 @@ _UPLOAD_BODY = {
 
 
 @router.post("/measurements", status_code=201, response_model=MeasurementPublic, summary="Upload a measured lift",
-             openapi_extra=_UPLOAD_BODY, responses=problem_responses(401, 413, 422))
+             openapi_extra=_UPLOAD_BODY, responses=problem_responses(401, 413, 415, 422, 429))
 async def upload_measurement(
     request: Request,
     owner: OwnerDep,
@@ -110,42 +121,41 @@ async def upload_measurement(
     box_height_m: Annotated[float | None, Query(gt=0, le=1.5)] = None,
     box_markers: Annotated[str | None, Query(max_length=500, description="comma-separated marker names (trc, c3d) whose mean is the box centre")] = None,
 ):
+    require_media_type(request, UPLOAD_TYPES)
     raw = await request.body()
-    kw = {"box_markers": tuple(b.strip() for b in box_markers.split(",") if b.strip())} if box_markers and format in ("trc", "c3d") else {}
+    subject = {k: v for k, v in (("stature_m", stature_m), ("mass_kg", mass_kg), ("sex", sex)) if v is not None}
+    box = {k: v for k, v in (("mass_kg", box_mass_kg), ("depth_m", box_depth_m), ("height_m", box_height_m)) if v is not None}
+    markers = tuple(b.strip() for b in box_markers.split(",") if b.strip()) if box_markers else ()
     try:
-        m = read_any(f"upload.{format}", raw, **kw)
-    except ValidationError as exc:
-        try:
-            body = json.loads(raw) if format == "json" else None
-        except ValueError:
-            body = None
-        return validation_problem(validation_errors(exc.errors(), body))
-    except (ValueError, UnicodeDecodeError) as exc:
-        return validation_problem([{"field": "body", "message": str(exc)[:500]}])
-    data = m.model_dump(mode="json", exclude_none=True)
-    subject = {**data.get("subject", {}), **{k: v for k, v in (("stature_m", stature_m), ("mass_kg", mass_kg), ("sex", sex)) if v is not None}}
-    box = {**(data.get("box") or {}), **{k: v for k, v in (("mass_kg", box_mass_kg), ("depth_m", box_depth_m), ("height_m", box_height_m)) if v is not None}}
-    data.update(subject=subject, **({"box": box} if box else {}), **({"name": name} if name else {}))
-    try:
-        m = MeasuredLift.model_validate(data)
-    except ValidationError as exc:
-        return validation_problem(validation_errors(exc.errors(), data))
-    row = Measurement(id=str(uuid.uuid4()), owner=owner, name=m.name, source_format=format,
-                      data=m.model_dump(mode="json", exclude_none=True))
-    with write_session(settings.database_url) as session:
-        session.add(row)
-        session.flush()
-        body = _public(row)
-    from fastapi.responses import JSONResponse
+        data, summary, errors = await parse_upload_bounded(settings, format, raw, subject, box, name, markers,
+                                                           settings.max_c3d_cells)
+    except ParseRefused as exc:
+        return validation_problem(exc.errors, detail=f"upload refused: {exc}")
+    if errors:
+        return validation_problem(errors)
+    row = await run_in_threadpool(_store, settings, owner, format, data, summary)
+    return JSONResponse(_public(row).model_dump(), status_code=201, headers={"Location": f"/api/v1/measurements/{row.id}"})
 
-    return JSONResponse(body.model_dump(), status_code=201, headers={"Location": f"/api/v1/measurements/{row.id}"})
+
+def _store(settings, owner: str, fmt: str, data: dict, summary: dict) -> Measurement:
+    row = Measurement(id=str(uuid.uuid4()), owner=owner, name=data.get("name", "measured lift"), source_format=fmt,
+                      data=data, **summary_columns(data, summary))
+    try:
+        with write_session(settings.database_url) as session:
+            insert_within_quota(session, row, settings.max_measurements_per_user, settings.max_measurement_bytes_per_user)
+            session.flush()
+            session.expunge(row)
+    except QuotaExceeded as exc:
+        raise ProblemError(exc.status, str(exc), limit=exc.limit,
+                           **({"headers": {"Retry-After": str(settings.retry_after_s)}} if exc.status == 429 else {})) from None
+    return row
 
 
 @router.get("/measurements", response_model=MeasurementsPublic, summary="List your measurements, newest first",
             responses=problem_responses(401, 422))
 def list_measurements(owner: OwnerDep, session: ReadDB, limit: Annotated[int, Query(ge=1, le=100)] = 50):
     count = session.scalar(select(func.count()).select_from(Measurement).where(Measurement.owner == owner))
-    rows = session.scalars(select(Measurement).where(Measurement.owner == owner)
+    rows = session.scalars(select(Measurement).options(defer(Measurement.data)).where(Measurement.owner == owner)
                            .order_by(Measurement.created_at.desc(), Measurement.id.desc()).limit(limit))
     return MeasurementsPublic(data=[_public(r) for r in rows], count=count)
 
@@ -159,20 +169,28 @@ def read_measurement(measurement_id: str, owner: OwnerDep, session: ReadDB):
 @router.get("/measurements/{measurement_id}/data", summary="The measured lift (liftsim.measured_lift/1 JSON)",
             responses={200: {"content": {"application/json": {"schema": {"$ref": "#/components/schemas/MeasuredLift"}}}}, **M404})
 def read_measurement_data(measurement_id: str, owner: OwnerDep, session: ReadDB):
-    return _get(session, measurement_id, owner).data
+    return _get(session, measurement_id, owner, with_data=True).data
+
+
+@router.delete("/measurements/{measurement_id}", status_code=204, summary="Delete a measurement of yours",
+               responses={204: {"description": "deleted: the recording and its summary (jobs made from its task stay)"},
+                          **M404})
+def delete_measurement(measurement_id: str, owner: OwnerDep, settings: SettingsDep):
+    with write_session(settings.database_url) as session:
+        if not delete_owned(session, measurement_id, owner):
+            raise ProblemError(404, f"no measurement {measurement_id}")
+    return Response(status_code=204)
 
 
 @router.post("/measurements/{measurement_id}/task", summary="The LiftSim task of the measured lift phase",
              responses={200: {"description": "{task, lift_phase, start_posture_deg, end_posture_deg}"},
                         **problem_responses(401, 404, 422)})
 def measurement_task(measurement_id: str, owner: OwnerDep, session: ReadDB):
-    m = MeasuredLift.model_validate(_get(session, measurement_id, owner).data)
+    m = _lift(_get(session, measurement_id, owner, with_data=True))
     try:
         return extraction_summary(m)
-    except ValueError as exc:
-        msg = str(exc)
-        field = "box" if msg.startswith("box.") else "box_com" if "never rises" in msg else "points"
-        return validation_problem([{"field": field, "message": msg[:500]}])
+    except ExtractionError as exc:
+        return validation_problem(exc.errors, detail=f"no task for this measurement: {exc}"[:500])
 
 
 @router.get("/measurements/{measurement_id}/compare", summary="Compare a job's result with the measured lift",
@@ -180,7 +198,7 @@ def measurement_task(measurement_id: str, owner: OwnerDep, session: ReadDB):
                                             "the measured lift's verdicts"}, **problem_responses(401, 404, 422)})
 def compare_measurement(measurement_id: str, owner: OwnerDep, session: ReadDB,
                         job_id: Annotated[str, Query(max_length=36, description="a succeeded job of yours")]):
-    m = MeasuredLift.model_validate(_get(session, measurement_id, owner).data)
+    m = _lift(_get(session, measurement_id, owner, with_data=True))
     result = _result_or_404(session, job_id, owner)
     try:
         out = compare_lift(result, m)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import datetime as dt
 from typing import Any
 
-from sqlalchemy import JSON, DateTime, ForeignKey, Index, Integer, LargeBinary, String, Text, UniqueConstraint
+from sqlalchemy import JSON, DateTime, Float, ForeignKey, Index, Integer, LargeBinary, String, Text, UniqueConstraint
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column
 
 from liftsim.db.status import TERMINAL_STATUSES, JobStatus
@@ -69,7 +69,10 @@ class Result(Base):
 
 
 class Measurement(Base):
-    """A measured lift (liftsim.measured_lift/1, docs/measurements.md) uploaded by its owner."""
+    """A measured lift (liftsim.measured_lift/1, docs/measurements.md) uploaded by its owner.
+
+    `summary` (measure/summary.py) and the columns beside it are computed at upload, so listings
+    and quotas never read `data`."""
 
     __tablename__ = "measurements"
     __table_args__ = (Index("ix_measurements_owner_created", "owner", "created_at", "id"),)
@@ -80,3 +83,8 @@ class Measurement(Base):
     source_format: Mapped[str] = mapped_column(String(8))  # json | csv | trc | mot | sto | c3d
     data: Mapped[Any] = mapped_column(JSON)  # the MeasuredLift as JSON
     created_at: Mapped[dt.datetime] = mapped_column(DateTime, default=utcnow)
+    source: Mapped[str | None] = mapped_column(Text, nullable=True)
+    n_samples: Mapped[int] = mapped_column(Integer)
+    duration_s: Mapped[float] = mapped_column(Float)
+    data_bytes: Mapped[int] = mapped_column(Integer)  # size of `data` as compact JSON, for the per-owner quota
+    summary: Mapped[Any] = mapped_column(JSON)

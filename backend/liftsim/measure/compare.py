@@ -11,6 +11,9 @@ ground projection; they differ by the COM's acceleration, so this is a check, no
 The measured lift's own verdicts come from `liftsim.analysis.analyse` of
 `motion.measured_result` (inverse dynamics of the measured motion on the task's body); its
 TMA and its dynamic COP (analysis.balance) are also set against the measured COP.
+A lift phase of more than MAX_PHASE_SAMPLES samples is first resampled onto that many uniform
+times (linear interpolation), so the verdicts' per-sample series, and the answer, stay bounded
+whatever the recording's rate (a 45,000-row recording answers in the size of a 500-row one).
 """
 
 from __future__ import annotations
@@ -25,6 +28,29 @@ from liftsim.measure.motion import ankle_origin, joint_angles_rad, measured_resu
 from liftsim.measure.task import LiftPhase, lift_phase
 
 N_COMPARE = 101
+MAX_PHASE_SAMPLES = 501  # 500 Hz over a 1 s lift: finer than any lift's motion needs
+
+
+def bounded_phase(m: MeasuredLift, phase: LiftPhase, n_max: int = MAX_PHASE_SAMPLES) -> tuple[MeasuredLift, LiftPhase]:
+    """The lift phase alone on at most n_max uniform samples (unchanged when it has fewer)."""
+    w = phase.window
+    if w.stop - w.start <= n_max:
+        return m, phase
+    t = np.asarray(m.t_s, dtype=float)[w]
+    grid = np.linspace(t[0], t[-1], n_max)
+
+    def res(series):
+        a = np.asarray(series, dtype=float)[w]
+        return (np.interp(grid, t, a) if a.ndim == 1 else np.stack([np.interp(grid, t, a[:, k]) for k in range(a.shape[1])], 1)).tolist()
+
+    update: dict[str, Any] = {"t_s": grid.tolist()}
+    for field in ("points", "body_angle_deg", "joint_angles_deg", "reference_series"):
+        if getattr(m, field) is not None:
+            update[field] = {k: res(v) for k, v in getattr(m, field).items()}
+    for field in ("box_com", "grf_N", "cop_x_m"):
+        if getattr(m, field) is not None:
+            update[field] = res(getattr(m, field))
+    return m.model_copy(update=update), LiftPhase(0, n_max - 1, phase.t_start_s, phase.t_end_s, phase.traced)
 
 
 def normalised(t: Sequence[float], y, n: int = N_COMPARE) -> np.ndarray:
@@ -99,7 +125,7 @@ def cop_vs_tma(m: MeasuredLift, phase: LiftPhase, result: dict[str, Any], n: int
 def compare_lift(result: dict[str, Any], m: MeasuredLift, phase: LiftPhase | None = None,
                  with_verdicts: bool = True, n: int = N_COMPARE) -> dict[str, Any]:
     """The comparison of a predicted result with a measured lift (dict, JSON-ready)."""
-    phase = phase or lift_phase(m)
+    m, phase = bounded_phase(m, phase or lift_phase(m))
     pq, pphi = predicted_angles(result, n)
     mq, mphi = measured_angles(m, phase, n)
     out: dict[str, Any] = {

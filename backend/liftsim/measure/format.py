@@ -19,6 +19,11 @@ CSV variant: leading `# key: value` lines carry the scalars (`name`, `source`, `
 `box.height_m`); then one header row and one row per sample. Columns: `t_s`; `<point>_x_m`,
 `<point>_y_m`; `<segment>_angle_deg`; `<joint>_deg`; `box_com_x_m`, `box_com_y_m`;
 `grf_x_N`, `grf_y_N`; `cop_x_m`; `ref:<name>` for reference series.
+
+Every number is finite and within a physical range (docs/measurements.md, "Ranges"): times
+within a day of the recording's origin, positions within 1 km of it, angles within ten turns,
+forces within 100 kN. Names, sources and series names hold no control characters (NUL and the
+like: PostgreSQL cannot store NUL in text, so both databases refuse them alike).
 """
 
 from __future__ import annotations
@@ -28,11 +33,33 @@ import io
 import json
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
 
 FORMAT = "liftsim.measured_lift/1"
+T_MAX_S = 86_400.0  # a day: any clock a lab's recording starts from
+POS_MAX_M = 1_000.0  # any lab's origin lies within a kilometre of the person
+ANGLE_MAX_DEG = 3_600.0  # ten turns, for unwrapped angles
+FORCE_MAX_N = 100_000.0  # some 70 body weights, far above any lift's ground reaction
+REFERENCE_MAX = 1e9  # a lab's own series, any unit
 Finite = Annotated[float, Field(allow_inf_nan=False)]
-XY = Annotated[list[Finite], Field(min_length=2, max_length=2)]  # [x, y]
+Seconds = Annotated[float, Field(ge=-T_MAX_S, le=T_MAX_S, allow_inf_nan=False)]
+Metres = Annotated[float, Field(ge=-POS_MAX_M, le=POS_MAX_M, allow_inf_nan=False)]
+Degrees = Annotated[float, Field(ge=-ANGLE_MAX_DEG, le=ANGLE_MAX_DEG, allow_inf_nan=False)]
+Newtons = Annotated[float, Field(ge=-FORCE_MAX_N, le=FORCE_MAX_N, allow_inf_nan=False)]
+XY = Annotated[list[Metres], Field(min_length=2, max_length=2)]  # [x, y]
+XY_N = Annotated[list[Newtons], Field(min_length=2, max_length=2)]  # [Fx, Fy]
+
+
+def _no_control(allow: str):
+    def check(text: str) -> str:
+        bad = next((c for c in text if (ord(c) < 32 or 127 <= ord(c) < 160) and c not in allow), None)
+        if bad is not None:
+            raise ValueError(f"control character U+{ord(bad):04X} is not allowed")
+        return text
+    return AfterValidator(check)
+
+
+Name = Annotated[str, Field(max_length=200), _no_control("")]
 JOINT_POINTS = ("ankle", "knee", "hip", "shoulder", "elbow", "wrist")
 FOOT_POINTS = ("heel", "toe")
 SEGMENTS = ("shank", "thigh", "trunk", "upper_arm", "forearm")
@@ -60,19 +87,20 @@ class MeasuredBox(_Strict):
 
 class MeasuredLift(_Strict):
     format: Literal["liftsim.measured_lift/1"] = FORMAT
-    name: Annotated[str, Field(max_length=200)] = "measured lift"
-    source: Annotated[str, Field(max_length=2000)] | None = None
+    name: Name = "measured lift"
+    source: Annotated[str, Field(max_length=2000), _no_control("\t\n\r")] | None = None
     subject: MeasuredSubject = Field(default_factory=MeasuredSubject)
     box: MeasuredBox | None = None
-    floor_y_m: Finite | None = None
-    t_s: Annotated[list[Finite], Field(min_length=3, max_length=100_000)]
+    floor_y_m: Metres | None = None
+    t_s: Annotated[list[Seconds], Field(min_length=3, max_length=100_000)]
     points: dict[PointName, list[XY]] | None = None
-    body_angle_deg: dict[SegmentName, list[Finite]] | None = None
-    joint_angles_deg: dict[JointName, list[Finite]] | None = None
+    body_angle_deg: dict[SegmentName, list[Degrees]] | None = None
+    joint_angles_deg: dict[JointName, list[Degrees]] | None = None
     box_com: list[XY] | None = None
-    grf_N: list[XY] | None = None
-    cop_x_m: list[Finite] | None = None
-    reference_series: dict[Annotated[str, Field(max_length=100)], list[Finite]] | None = None
+    grf_N: list[XY_N] | None = None
+    cop_x_m: list[Metres] | None = None
+    reference_series: dict[Annotated[str, Field(max_length=100), _no_control("")],
+                           list[Annotated[float, Field(ge=-REFERENCE_MAX, le=REFERENCE_MAX, allow_inf_nan=False)]]] | None = None
 
     @model_validator(mode="after")
     def _consistent(self) -> "MeasuredLift":

@@ -73,12 +73,39 @@ def read_trc(text: str, meta: dict[str, Any] | None = None, **kw) -> MeasuredLif
     return _from_markers(a[:, 1], xyz, UNIT_M[unit], meta or {}, **kw)
 
 
-def read_c3d(data: bytes, meta: dict[str, Any] | None = None, **kw) -> MeasuredLift:
+MAX_FRAMES = 100_000  # MeasuredLift.t_s's longest
+MAX_C3D_CELLS = 10_000_000  # declared frames x markers read at most (about 200 MB as the reader's float arrays)
+
+
+def check_c3d_declared(r, n_bytes: int, max_cells: int = MAX_C3D_CELLS) -> None:
+    """Refuse a C3D whose header declares more than the file holds, before any frame is read:
+    the reader loops over every declared frame, so a small file declaring 10^9 empty frames
+    would keep it busy for hours."""
+    frames, markers = int(r.frame_count), int(r.point_used)
+    if markers <= 0:
+        raise ValueError(f"C3D declares no markers (POINT:USED = {markers}): nothing to read")
+    if not 3 <= frames <= MAX_FRAMES:
+        raise ValueError(f"C3D declares {frames} frames (first {r.first_frame}, last {r.last_frame}); "
+                         f"a recording has 3 to {MAX_FRAMES}")
+    if frames * markers > max_cells:
+        raise ValueError(f"C3D declares {frames} frames x {markers} markers = {frames * markers} samples; "
+                         f"at most {max_cells} are read")
+    word_bytes = 4 if r.point_scale < 0 else 2  # negative POINT:SCALE: float storage
+    analog = int(r.analog_used) * (int(r.analog_per_frame) if r.analog_used else 0)
+    frame_bytes = 4 * markers * word_bytes + analog * word_bytes
+    held = n_bytes - (int(r.header.data_block) - 1) * 512
+    if frames * frame_bytes > held:
+        raise ValueError(f"C3D declares {frames} frames of {frame_bytes} bytes ({frames * frame_bytes} bytes) "
+                         f"but holds {max(held, 0)} bytes of frame data")
+
+
+def read_c3d(data: bytes, meta: dict[str, Any] | None = None, max_cells: int = MAX_C3D_CELLS, **kw) -> MeasuredLift:
     """C3D markers (the `c3d` package reads the file; residual < 0 marks a missing sample).
     Force-plate analog channels are not read."""
     import c3d as c3dlib
 
     r = c3dlib.Reader(io.BytesIO(data))
+    check_c3d_declared(r, len(data), max_cells)
     labels = [s.strip() for s in r.point_labels]
     unit = (r.get("POINT:UNITS").string_value.strip().lower() if r.get("POINT:UNITS") else "mm")
     if unit not in UNIT_M:

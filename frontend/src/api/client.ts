@@ -62,6 +62,8 @@ export const api = {
   job: (id: string) => request<JobView>("GET", `jobs/${encodeURIComponent(id)}`),
   cancel: (id: string) => request<unknown>("POST", `jobs/${encodeURIComponent(id)}/cancel`),
   result: async (id: string): Promise<Result> => request<Result>("GET", `jobs/${encodeURIComponent(id)}/result`),
+  compareSceneLink: (id: string, ghost: string) =>
+    request<{ scene: string; viewer: string }>("GET", `jobs/${encodeURIComponent(id)}/compare-scene-link?ghost=${encodeURIComponent(ghost)}`),
   compare: (ids: string[]) => request<unknown>("GET", `compare?ids=${ids.map(encodeURIComponent).join(",")}`),
   createSweep: (body: SweepIn | Record<string, unknown>) => request<{ id: string } & Record<string, unknown>>("POST", "sweeps", body),
   sweep: (id: string) => request<SweepOut & Record<string, unknown>>("GET", `sweeps/${encodeURIComponent(id)}`),

@@ -2,7 +2,7 @@
 // in the same scene (GET /jobs/{id}/compare-scene.viser?ghost=..., backend/liftsim/scene/ghost.py),
 // embedded as in the result view (embed.ts, ghost_picker.ts), with a caption saying which is which.
 // With more than two results, a picker chooses which of the others is the ghost.
-import { api, urls } from "../api/client";
+import { api } from "../api/client";
 import { clear, h } from "../dom";
 import { fetchSceneDescription } from "./describe";
 import { sceneEmbed, type SceneEmbed } from "./embed";
@@ -44,8 +44,15 @@ export function compareScene(host: HTMLElement, ids: string[], onTime: (t_s: num
         ...ids.slice(1).map((id, j) => h("option", { value: String(j + 1), selected: j + 1 === k }, `Ghost: #${j + 2} (${short(id)})`)))
       : null;
     picker?.addEventListener("change", () => void show(Number(picker.value)));
-    const sceneUrl = (job as { links?: Record<string, string> }).links?.scene ?? urls.scene(base);
-    embed = sceneEmbed(host, ghostSceneUrl(sceneUrl, ghost), onTime, desc, picker ?? undefined);
+    let sceneUrl: string;
+    try {
+      sceneUrl = await ghostSceneUrl(base, ghost);
+    } catch (e) {
+      clear(host);
+      host.append(h("p", { class: "muted pad", id: "compare-scene-status" }, `No 3D comparison: ${(e as Error).message}`));
+      return;
+    }
+    embed = sceneEmbed(host, sceneUrl, onTime, desc, picker ?? undefined);
     host.prepend(caption({ id: base, name: String(job.task?.name ?? base) }, { id: ghost, name: desc.ghost?.label ?? ghost }, ids));
     document.body.dataset.compareSceneReady = `${base},${ghost}`;
   };

@@ -9,10 +9,10 @@ export function ghostFromHash(): string | undefined {
   return m ? decodeURIComponent(m[1]) : undefined;
 }
 
-/** The scene URL with the ghost: the job's signed scene URL, pointed at compare-scene.viser. */
-export function ghostSceneUrl(sceneUrl: string, ghost: string): string {
-  const url = sceneUrl.replace("/scene.viser", "/compare-scene.viser");
-  return `${url}${url.includes("?") ? "&" : "?"}ghost=${encodeURIComponent(ghost)}`;
+/** The compare scene's URL (this job with the ghost), signed by the API for that pair only: a job's
+ * own scene token does not open a ghost (GET /jobs/{id}/compare-scene-link). */
+export async function ghostSceneUrl(jobId: string, ghost: string): Promise<string> {
+  return (await api.compareSceneLink(jobId, ghost)).scene;
 }
 
 export function ghostPicker(jobId: string, current: string | undefined): HTMLElement {

@@ -194,7 +194,8 @@ export function renderResult(main: HTMLElement, id: string, measurementId?: stri
     const ghost = ghostFromHash();
     const desc = await fetchSceneDescription(id, ghost).catch(() => null); // without it: viser's own camera, no legend
     const sceneUrl = links?.scene ?? urls.scene(id);
-    activeScene = sceneEmbed(scene, ghost ? ghostSceneUrl(sceneUrl, ghost) : sceneUrl, (t) => {
+    const shownUrl = ghost ? await ghostSceneUrl(id, ghost).catch(() => sceneUrl) : sceneUrl; // no pair link: the job alone
+    activeScene = sceneEmbed(scene, shownUrl, (t) => {
       setCursorTime(t);
       const tt = r.trajectory.t;
       posture?.highlight(Math.round((t / tt[tt.length - 1]) * (tt.length - 1)));

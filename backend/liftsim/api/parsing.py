@@ -1,0 +1,126 @@
+"""Uploads are parsed in worker processes, never on the API's event loop.
+
+A pool of `upload_parse_workers` processes (spawned, so no lock held by an API thread is
+inherited) runs measure/upload.parse_upload. Each parse has a time budget (an interval timer in
+the worker, and the API's own wait as a backstop: a worker past it is killed and the pool
+replaced) and a memory budget (RLIMIT_AS set in each worker to its size at start plus
+`upload_parse_memory_mb`). At most as many parses as workers are in flight; the rest wait
+their turn without holding the budget.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import multiprocessing
+import resource
+import signal
+import threading
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any
+
+from liftsim.settings import Settings
+
+_lock = threading.Lock()
+_pools: dict[tuple[int, int], ProcessPoolExecutor] = {}
+_slots: dict[tuple[int, asyncio.AbstractEventLoop], asyncio.Semaphore] = {}
+
+
+class ParseRefused(Exception):
+    """The parse ran out of its time or memory budget: `errors` for a 422, `limit` names the setting."""
+
+    def __init__(self, message: str, limit: str):
+        super().__init__(message)
+        self.errors, self.limit = [{"field": "body", "message": message}], limit
+
+
+def _vm_bytes() -> int:
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmSize:"):
+                return int(line.split()[1]) * 1024
+    return 0
+
+
+def _init_worker(memory_mb: int) -> None:
+    import liftsim.measure.upload  # noqa: F401  (imports count against the process, not the parse)
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C stops the API, which stops the pool
+    if memory_mb > 0:
+        limit = _vm_bytes() + memory_mb * 1024 * 1024
+        resource.setrlimit(resource.RLIMIT_AS, (limit, resource.getrlimit(resource.RLIMIT_AS)[1]))
+
+
+def _timed_out(signum, frame):
+    raise TimeoutError
+
+
+def _run(timeout_s: float, memory_mb: int, args: tuple) -> tuple:
+    from liftsim.measure.upload import parse_upload
+
+    old = signal.signal(signal.SIGALRM, _timed_out)
+    signal.setitimer(signal.ITIMER_REAL, timeout_s)
+    try:
+        return parse_upload(*args)
+    except TimeoutError:
+        return None, None, ("timeout", f"parsing took longer than {timeout_s:g} s (upload_parse_timeout_s)")
+    except MemoryError:
+        return None, None, ("memory", f"parsing needs more than {memory_mb} MB (upload_parse_memory_mb)")
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+
+
+def _pool(settings: Settings) -> ProcessPoolExecutor:
+    key = (settings.upload_parse_workers, settings.upload_parse_memory_mb)
+    with _lock:
+        pool = _pools.get(key)
+        if pool is None:
+            pool = _pools[key] = ProcessPoolExecutor(
+                settings.upload_parse_workers, mp_context=multiprocessing.get_context("spawn"),
+                initializer=_init_worker, initargs=(settings.upload_parse_memory_mb,))
+        return pool
+
+
+def _discard(settings: Settings, pool: ProcessPoolExecutor) -> None:
+    """Kill a pool whose worker overran (stuck in C code past its timer) and forget it."""
+    with _lock:
+        key = (settings.upload_parse_workers, settings.upload_parse_memory_mb)
+        if _pools.get(key) is pool:
+            del _pools[key]
+    for proc in list(getattr(pool, "_processes", {}).values()):
+        proc.kill()
+    pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _slot(settings: Settings) -> asyncio.Semaphore:
+    loop = asyncio.get_running_loop()
+    key = (settings.upload_parse_workers, loop)
+    with _lock:
+        if key not in _slots:
+            _slots[key] = asyncio.Semaphore(settings.upload_parse_workers)
+        return _slots[key]
+
+
+async def parse_upload_bounded(settings: Settings, *args: Any) -> tuple:
+    """measure/upload.parse_upload(*args) in a worker process, within the settings' budgets."""
+    timeout_s, memory_mb = settings.upload_parse_timeout_s, settings.upload_parse_memory_mb
+    async with _slot(settings):
+        for attempt in range(2):  # a pool broken by a killed worker is replaced once
+            pool = _pool(settings)
+            try:
+                future = asyncio.get_running_loop().run_in_executor(pool, _run, timeout_s, memory_mb, args)
+                data, summary, errors = await asyncio.wait_for(future, timeout_s + 5.0)
+            except asyncio.TimeoutError:
+                _discard(settings, pool)
+                raise ParseRefused(f"parsing took longer than {timeout_s:g} s", "upload_parse_timeout_s") from None
+            except BrokenProcessPool:
+                _discard(settings, pool)
+                if attempt:
+                    raise ParseRefused(f"the parser stopped (more than {memory_mb} MB?)", "upload_parse_memory_mb") from None
+                continue
+            if isinstance(errors, tuple):
+                kind, message = errors
+                raise ParseRefused(message, "upload_parse_timeout_s" if kind == "timeout" else "upload_parse_memory_mb")
+            return data, summary, errors
+    raise AssertionError("unreachable")

@@ -9,7 +9,7 @@ from fastapi import FastAPI
 
 from liftsim.api import routes_analysis, routes_events, routes_jobs, routes_measurements, routes_misc, routes_scene
 from liftsim.api.auth import KeyStore
-from liftsim.api.errors import PROBLEM_MEDIA_TYPE, FieldError, Problem, install_error_handlers
+from liftsim.api.errors import PROBLEM_MEDIA_TYPE, CatchUnexpected, FieldError, Problem, install_error_handlers
 from liftsim.api.feed import ChangeFeed, StreamSlots
 from liftsim.api.limits import BodySizeLimit
 from liftsim.api.static import mount_static
@@ -40,6 +40,7 @@ def create_app(settings: Settings | None = None, *, static: bool = True) -> Fast
     app.state.stream_slots = StreamSlots(settings.max_streams_per_user)
     install_error_handlers(app)
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
+    app.add_middleware(CatchUnexpected)  # added last: outermost of ours, so nothing unexpected reaches Starlette's
     for module in (routes_misc, routes_jobs, routes_events, routes_analysis, routes_scene, routes_measurements):
         app.include_router(module.router, prefix=API_PREFIX)
     if static:

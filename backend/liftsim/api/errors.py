@@ -108,12 +108,35 @@ def install_error_handlers(app: FastAPI) -> None:
             headers = {**(headers or {}), "Allow": ", ".join(sorted(allowed))}
         return problem_response(exc.status_code, detail, headers=headers, instance=str(request.url.path))
 
-    @app.exception_handler(Exception)
-    async def _unexpected(request: Request, exc: Exception):  # never leak a stack trace
-        import logging
 
-        logging.getLogger("liftsim.api").exception("unhandled error on %s", request.url.path)
-        return problem_response(500, "internal error", title="Internal Server Error")
+
+class CatchUnexpected:
+    """Outermost ASGI middleware: an unexpected exception becomes a 500 problem document and
+    stops here. Starlette's own handler for Exception answers and then re-raises, and uvicorn
+    closes the connection of an application that raised after answering, so the client's next
+    request on that keep-alive connection was reset. Never leaks a stack trace."""
+
+    def __init__(self, app):
+        self.app = app
+
+    async def __call__(self, scope, receive, send):
+        if scope["type"] != "http":
+            return await self.app(scope, receive, send)
+        started = False
+
+        async def tracked(message):
+            nonlocal started
+            started = started or message["type"] == "http.response.start"
+            await send(message)
+
+        try:
+            await self.app(scope, receive, tracked)
+        except Exception:
+            import logging
+
+            logging.getLogger("liftsim.api").exception("unhandled error on %s", scope.get("path"))
+            if not started:
+                await problem_response(500, "internal error", title="Internal Server Error")(scope, receive, send)
 
 
 def problem_responses(*statuses: int) -> dict[int | str, dict[str, Any]]:

@@ -51,8 +51,12 @@ def _init_worker(memory_mb: int) -> None:
         resource.setrlimit(resource.RLIMIT_AS, (limit, resource.getrlimit(resource.RLIMIT_AS)[1]))
 
 
+class _OverTime(BaseException):
+    """Raised by the interval timer: a BaseException, so no parser's `except Exception` keeps it."""
+
+
 def _timed_out(signum, frame):
-    raise TimeoutError
+    raise _OverTime
 
 
 def _run(timeout_s: float, memory_mb: int, args: tuple) -> tuple:
@@ -62,7 +66,7 @@ def _run(timeout_s: float, memory_mb: int, args: tuple) -> tuple:
     signal.setitimer(signal.ITIMER_REAL, timeout_s)
     try:
         return parse_upload(*args)
-    except TimeoutError:
+    except _OverTime:
         return None, None, ("timeout", f"parsing took longer than {timeout_s:g} s (upload_parse_timeout_s)")
     except MemoryError:
         return None, None, ("memory", f"parsing needs more than {memory_mb} MB (upload_parse_memory_mb)")

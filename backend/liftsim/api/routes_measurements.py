@@ -19,7 +19,7 @@ from sqlalchemy.orm import defer
 
 from liftsim.api.content_type import UPLOAD_TYPES, require_media_type
 from liftsim.api.deps import OwnerDep, ReadDB, SettingsDep
-from liftsim.api.errors import ProblemError, problem_responses, validation_problem
+from liftsim.api.errors import ProblemError, problem_response, problem_responses, validation_problem
 from liftsim.api.parsing import ParseRefused, parse_upload_bounded
 from liftsim.api.routes_analysis import _result_or_404
 from liftsim.api.schemas import iso
@@ -130,7 +130,7 @@ async def upload_measurement(
         data, summary, errors = await parse_upload_bounded(settings, format, raw, subject, box, name, markers,
                                                            settings.max_c3d_cells)
     except ParseRefused as exc:
-        return validation_problem(exc.errors, detail=f"upload refused: {exc}")
+        return problem_response(422, f"upload refused: {exc}", errors=exc.errors, limit=exc.limit)
     if errors:
         return validation_problem(errors)
     row = await run_in_threadpool(_store, settings, owner, format, data, summary)

@@ -184,7 +184,7 @@ def read_any(filename: str, data: bytes, meta: dict[str, Any] | None = None, **k
         if ext == "trc":
             return read_trc(text, meta, **kw)
         return read_storage(text, meta)
-    except (ValidationError, ValueError):
+    except (ValidationError, ValueError, MemoryError):
         raise
     except Exception as exc:  # a malformed file trips the parsers anywhere (struct, index, key errors)
         raise ValueError(f"not a readable .{ext} file: {type(exc).__name__}: {exc}"[:500]) from None

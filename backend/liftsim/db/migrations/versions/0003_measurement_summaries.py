@@ -9,8 +9,6 @@ so the migration's memory stays that of the largest recording); a recording that
 passes validation is summarised with the reason.
 """
 
-import json
-
 import sqlalchemy as sa
 from alembic import op
 
@@ -41,7 +39,7 @@ def _fill_summaries() -> None:
 
     from liftsim.db.measurements import summary_columns
     from liftsim.measure.format import MeasuredLift
-    from liftsim.measure.summary import unreadable_summary
+    from liftsim.measure.summary import measurement_summary, unreadable_summary
 
     conn = op.get_bind()
     table = sa.table("measurements", sa.column("id", sa.String), sa.column("data", sa.JSON),
@@ -50,11 +48,10 @@ def _fill_summaries() -> None:
     for row_id in ids:
         data = conn.execute(sa.select(table.c.data).where(table.c.id == row_id)).scalar_one()
         try:
-            values = summary_columns(MeasuredLift.model_validate(data), data)
+            values = summary_columns(data, measurement_summary(MeasuredLift.model_validate(data)))
         except (ValidationError, ValueError) as exc:
             reason = str(exc).splitlines()[-1] if str(exc) else type(exc).__name__
-            values = {"source": None, "n_samples": 0, "duration_s": 0.0,
-                      "data_bytes": len(json.dumps(data, separators=(",", ":"))), "summary": unreadable_summary(reason)}
+            values = summary_columns(data, unreadable_summary(reason))
         conn.execute(sa.update(table).where(table.c.id == row_id).values(**values))
 
 

@@ -151,6 +151,12 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '415':
+          description: Unsupported Media Type
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '422':
           description: Unprocessable Content (errors[] names each bad field)
           content: *id001
@@ -836,9 +842,11 @@ paths:
           - type: string
             maxLength: 100
           - type: 'null'
-          description: signed token from the job's links.scene
+          description: signed pair token from compare-scene-link (a job's own links.scene token does not
+            open a ghost)
           title: Token
-        description: signed token from the job's links.scene
+        description: signed pair token from compare-scene-link (a job's own links.scene token does not
+          open a ghost)
       responses:
         '200':
           description: .viser file
@@ -849,6 +857,52 @@ paths:
               schema:
                 type: string
                 format: binary
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Content (errors[] names each bad field)
+          content: *id001
+  /api/v1/jobs/{job_id}/compare-scene-link:
+    get:
+      tags:
+      - jobs
+      summary: A signed URL of the compare scene (this job with this ghost), usable without headers
+      operationId: read_compare_scene_link_api_v1_jobs__job_id__compare_scene_link_get
+      security:
+      - APIKeyHeader: []
+      parameters:
+      - name: job_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Job Id
+      - name: ghost
+        in: query
+        required: true
+        schema:
+          type: string
+          maxLength: 100
+          description: id of a second job of yours
+          title: Ghost
+        description: id of a second job of yours
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/CompareSceneLink'
         '401':
           description: Unauthorized
           content:
@@ -991,9 +1045,21 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '415':
+          description: Unsupported Media Type
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '422':
           description: Unprocessable Content (errors[] names each bad field)
           content: *id001
+        '429':
+          description: Too Many Requests
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
       requestBody:
         required: true
         description: 'the file itself: a liftsim.measured_lift/1 JSON document, its CSV variant, an OpenSim
@@ -1067,6 +1133,38 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/MeasurementPublic'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Content (errors[] names each bad field)
+          content: *id001
+    delete:
+      tags:
+      - measurements
+      summary: Delete a measurement of yours
+      operationId: delete_measurement_api_v1_measurements__measurement_id__delete
+      security:
+      - APIKeyHeader: []
+      parameters:
+      - name: measurement_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Measurement Id
+      responses:
+        '204':
+          description: 'deleted: the recording and its summary (jobs made from its task stay)'
         '401':
           description: Unauthorized
           content:
@@ -1350,6 +1448,21 @@ components:
       - kind
       title: CollocationTranscription
       description: Direct collocation on a uniform grid (an addition to the seed).
+    CompareSceneLink:
+      properties:
+        scene:
+          type: string
+          title: Scene
+          description: compare-scene.viser URL with a token for this job and this ghost only (1 h)
+        viewer:
+          type: string
+          title: Viewer
+          description: viser's client playing that scene (/viser/?playbackPath=...)
+      type: object
+      required:
+      - scene
+      - viewer
+      title: CompareSceneLink
     Ergonomics:
       properties:
         frequency_per_min:
@@ -1624,6 +1737,12 @@ components:
         name:
           type: string
           title: Name
+        source:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Source
+          description: where the recording comes from (the file's own `source`)
         source_format:
           type: string
           enum:
@@ -1640,6 +1759,10 @@ components:
         n_samples:
           type: integer
           title: N Samples
+        duration_s:
+          type: number
+          title: Duration S
+          description: last sample time less the first
         t_span_s:
           items:
             type: number
@@ -1701,6 +1824,7 @@ components:
       - source_format
       - created_at
       - n_samples
+      - duration_s
       - t_span_s
       - kinematics
       - has_box_com
@@ -2421,12 +2545,16 @@ components:
           default: null
         floor_y_m:
           anyOf:
-          - type: number
+          - maximum: 1000.0
+            minimum: -1000.0
+            type: number
           - type: 'null'
           default: null
           title: Floor Y M
         t_s:
           items:
+            maximum: 86400.0
+            minimum: -86400.0
             type: number
           maxItems: 100000
           minItems: 3
@@ -2437,6 +2565,8 @@ components:
           - additionalProperties:
               items:
                 items:
+                  maximum: 1000.0
+                  minimum: -1000.0
                   type: number
                 maxItems: 2
                 minItems: 2
@@ -2460,6 +2590,8 @@ components:
           anyOf:
           - additionalProperties:
               items:
+                maximum: 3600.0
+                minimum: -3600.0
                 type: number
               type: array
             propertyNames:
@@ -2477,6 +2609,8 @@ components:
           anyOf:
           - additionalProperties:
               items:
+                maximum: 3600.0
+                minimum: -3600.0
                 type: number
               type: array
             propertyNames:
@@ -2494,6 +2628,8 @@ components:
           anyOf:
           - items:
               items:
+                maximum: 1000.0
+                minimum: -1000.0
                 type: number
               maxItems: 2
               minItems: 2
@@ -2506,6 +2642,8 @@ components:
           anyOf:
           - items:
               items:
+                maximum: 100000.0
+                minimum: -100000.0
                 type: number
               maxItems: 2
               minItems: 2
@@ -2517,6 +2655,8 @@ components:
         cop_x_m:
           anyOf:
           - items:
+              maximum: 1000.0
+              minimum: -1000.0
               type: number
             type: array
           - type: 'null'
@@ -2526,6 +2666,8 @@ components:
           anyOf:
           - additionalProperties:
               items:
+                maximum: 1000000000.0
+                minimum: -1000000000.0
                 type: number
               type: array
             propertyNames:

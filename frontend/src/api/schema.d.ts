@@ -303,6 +303,23 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/v1/jobs/{job_id}/compare-scene-link": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /** A signed URL of the compare scene (this job with this ghost), usable without headers */
+        get: operations["read_compare_scene_link_api_v1_jobs__job_id__compare_scene_link_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/v1/measurements": {
         parameters: {
             query?: never;
@@ -332,7 +349,8 @@ export interface paths {
         get: operations["read_measurement_api_v1_measurements__measurement_id__get"];
         put?: never;
         post?: never;
-        delete?: never;
+        /** Delete a measurement of yours */
+        delete: operations["delete_measurement_api_v1_measurements__measurement_id__delete"];
         options?: never;
         head?: never;
         patch?: never;
@@ -493,6 +511,19 @@ export interface components {
              * @default 60
              */
             n_nodes: number;
+        };
+        /** CompareSceneLink */
+        CompareSceneLink: {
+            /**
+             * Scene
+             * @description compare-scene.viser URL with a token for this job and this ghost only (1 h)
+             */
+            scene: string;
+            /**
+             * Viewer
+             * @description viser's client playing that scene (/viser/?playbackPath=...)
+             */
+            viewer: string;
         };
         /**
          * Ergonomics
@@ -664,6 +695,11 @@ export interface components {
             /** Name */
             name: string;
             /**
+             * Source
+             * @description where the recording comes from (the file's own `source`)
+             */
+            source?: string | null;
+            /**
              * Source Format
              * @enum {string}
              */
@@ -672,6 +708,11 @@ export interface components {
             created_at: string;
             /** N Samples */
             n_samples: number;
+            /**
+             * Duration S
+             * @description last sample time less the first
+             */
+            duration_s: number;
             /**
              * T Span S
              * @description [first, last] sample time
@@ -1423,6 +1464,15 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            /** @description Unsupported Media Type */
+            415: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
             /** @description Unprocessable Content (errors[] names each bad field) */
             422: {
                 headers: {
@@ -2144,7 +2194,7 @@ export interface operations {
             query?: {
                 /** @description required: id of a second job of the same owner, drawn as a translucent ghost */
                 ghost?: string | null;
-                /** @description signed token from the job's links.scene */
+                /** @description signed pair token from compare-scene-link (a job's own links.scene token does not open a ghost) */
                 token?: string | null;
             };
             header?: never;
@@ -2163,6 +2213,58 @@ export interface operations {
                 content: {
                     "application/json": unknown;
                     "application/octet-stream": string;
+                };
+            };
+            /** @description Unauthorized */
+            401: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description Not Found */
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description Unprocessable Content (errors[] names each bad field) */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+        };
+    };
+    read_compare_scene_link_api_v1_jobs__job_id__compare_scene_link_get: {
+        parameters: {
+            query: {
+                /** @description id of a second job of yours */
+                ghost: string;
+            };
+            header?: never;
+            path: {
+                job_id: string;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["CompareSceneLink"];
                 };
             };
             /** @description Unauthorized */
@@ -2291,8 +2393,26 @@ export interface operations {
                     "application/problem+json": components["schemas"]["Problem"];
                 };
             };
+            /** @description Unsupported Media Type */
+            415: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
             /** @description Unprocessable Content (errors[] names each bad field) */
             422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description Too Many Requests */
+            429: {
                 headers: {
                     [name: string]: unknown;
                 };
@@ -2321,6 +2441,53 @@ export interface operations {
                 content: {
                     "application/json": components["schemas"]["MeasurementPublic"];
                 };
+            };
+            /** @description Unauthorized */
+            401: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description Not Found */
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+            /** @description Unprocessable Content (errors[] names each bad field) */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["Problem"];
+                };
+            };
+        };
+    };
+    delete_measurement_api_v1_measurements__measurement_id__delete: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                measurement_id: string;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description deleted: the recording and its summary (jobs made from its task stay) */
+            204: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
             };
             /** @description Unauthorized */
             401: {

@@ -889,13 +889,15 @@ paths:
           title: Job Id
       - name: ghost
         in: query
-        required: true
+        required: false
         schema:
-          type: string
-          maxLength: 100
-          description: id of a second job of yours
+          anyOf:
+          - type: string
+            maxLength: 100
+          - type: 'null'
+          description: 'required: id of a second job of yours'
           title: Ghost
-        description: id of a second job of yours
+        description: 'required: id of a second job of yours'
       responses:
         '200':
           description: Successful Response

@@ -92,9 +92,14 @@ class CompareSceneLink(BaseModel):
 @router.get("/jobs/{job_id}/compare-scene-link", response_model=CompareSceneLink,
             summary="A signed URL of the compare scene (this job with this ghost), usable without headers",
             responses=problem_responses(401, 404, 422))
-def read_compare_scene_link(job_id: str, request: Request, owner: OwnerDep, session: ReadDB,
-                            ghost: Annotated[str, Query(max_length=100, description="id of a second job of yours")]):
+def read_compare_scene_link(
+    job_id: str, request: Request, owner: OwnerDep, session: ReadDB,
+    # required, but checked after the key and the job (401 and 404 come first, as on every route)
+    ghost: Annotated[str | None, Query(max_length=100, description="required: id of a second job of yours")] = None,
+):
     _has_result(session, job_id, owner)
+    if ghost is None:
+        return validation_problem([{"field": "ghost", "message": "Field required"}], detail="invalid input: ghost")
     _has_result(session, ghost, owner)
     token = request.app.state.keys.sign(owner, job_id, ghost=ghost)
     scene = f"/api/v1/jobs/{job_id}/compare-scene.viser?ghost={quote(ghost, safe='')}&token={token}"

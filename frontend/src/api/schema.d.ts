@@ -2246,9 +2246,9 @@ export interface operations {
     };
     read_compare_scene_link_api_v1_jobs__job_id__compare_scene_link_get: {
         parameters: {
-            query: {
-                /** @description id of a second job of yours */
-                ghost: string;
+            query?: {
+                /** @description required: id of a second job of yours */
+                ghost?: string | null;
             };
             header?: never;
             path: {

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import contextlib
 import logging
 from typing import Any
 
 from fastapi import FastAPI
 
-from liftsim.api import routes_analysis, routes_events, routes_jobs, routes_measurements, routes_misc, routes_scene
+from liftsim.api import parsing, routes_analysis, routes_events, routes_jobs, routes_measurements, routes_misc, routes_scene
 from liftsim.api.auth import KeyStore
 from liftsim.api.errors import PROBLEM_MEDIA_TYPE, CatchUnexpected, FieldError, Problem, install_error_handlers
 from liftsim.api.feed import ChangeFeed, StreamSlots
@@ -19,6 +20,12 @@ from liftsim.settings import Settings, get_settings
 
 log = logging.getLogger("liftsim.api")
 API_PREFIX = "/api/v1"
+
+
+@contextlib.asynccontextmanager
+async def _lifespan(app: FastAPI):
+    parsing.warm_up(app.state.settings)  # upload parsers start beside the server, not on the first upload
+    yield
 
 
 def create_app(settings: Settings | None = None, *, static: bool = True) -> FastAPI:
@@ -33,6 +40,7 @@ def create_app(settings: Settings | None = None, *, static: bool = True) -> Fast
         docs_url="/api/docs",
         redoc_url=None,
         openapi_url="/api/v1/openapi.json",
+        lifespan=_lifespan,
     )
     app.state.settings = settings
     app.state.keys = KeyStore(settings)

@@ -86,6 +86,24 @@ def _pool(settings: Settings) -> ProcessPoolExecutor:
         return pool
 
 
+def _ready() -> bool:
+    return True
+
+
+def warm_up(settings: Settings, wait: bool = False) -> None:
+    """Start the pool's processes now (each imports the importers, some seconds), so the first
+    upload does not wait for them; in the background unless `wait`."""
+    def start():
+        futures = [_pool(settings).submit(_ready) for _ in range(settings.upload_parse_workers)]
+        for f in futures:
+            f.result()
+
+    if wait:
+        start()
+    else:
+        threading.Thread(target=start, name="upload-parser-warm-up", daemon=True).start()
+
+
 def _discard(settings: Settings, pool: ProcessPoolExecutor) -> None:
     """Kill a pool whose worker overran (stuck in C code past its timer) and forget it."""
     with _lock:

@@ -182,3 +182,42 @@ def test_an_unexpected_error_does_not_reset_the_keep_alive_connection(tmp_path):
     finally:
         server.should_exit = True
         thread.join(10)
+
+
+def test_parser_processes_do_not_outlive_a_killed_api(tmp_path):
+    """The parsers hold the pool's pipes themselves, so a SIGKILLed API left them running for ever."""
+    import os
+    import subprocess
+    import sys
+    import time
+
+    code = ("from liftsim.api import parsing; from liftsim.settings import Settings; import time; "
+            f"parsing.warm_up(Settings(_env_file=None, database_url='sqlite:///{tmp_path}/x.db'), wait=True); "
+            "print('ready', flush=True); time.sleep(600)")
+    api = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    try:
+        assert api.stdout.readline().strip() == "ready"
+        children = subprocess.run(["pgrep", "-P", str(api.pid)], capture_output=True, text=True).stdout.split()
+
+        def parsers():
+            out = []
+            for pid in children:
+                try:
+                    with open(f"/proc/{pid}/cmdline", "rb") as f:
+                        if b"multiprocessing.spawn" in f.read():
+                            out.append(pid)
+                except OSError:
+                    pass
+            return out
+
+        assert len(parsers()) == 2
+    finally:
+        api.kill()
+        api.wait()
+    deadline = time.monotonic() + 10
+    while parsers() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    left = parsers()
+    for pid in left:
+        os.kill(int(pid), 9)
+    assert not left

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import asyncio
 import multiprocessing
+import os
 import resource
 import signal
 import threading
@@ -42,7 +43,22 @@ def _vm_bytes() -> int:
     return 0
 
 
-def _init_worker(memory_mb: int) -> None:
+def _die_with(parent_pid: int) -> None:
+    """A worker must not outlive the API that started it (killed, it never closes the pool's
+    pipes, which the workers also hold): Linux kills it when the parent goes (prctl(2),
+    PR_SET_PDEATHSIG)."""
+    try:
+        import ctypes
+
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG = 1
+    except (OSError, AttributeError):
+        pass
+    if os.getppid() != parent_pid:  # the parent went before the call above
+        os._exit(0)
+
+
+def _init_worker(memory_mb: int, parent_pid: int) -> None:
+    _die_with(parent_pid)
     import liftsim.measure.upload  # noqa: F401  (imports count against the process, not the parse)
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C stops the API, which stops the pool
@@ -76,13 +92,18 @@ def _run(timeout_s: float, memory_mb: int, args: tuple) -> tuple:
 
 
 def _pool(settings: Settings) -> ProcessPoolExecutor:
+    """The pool, its processes started (blocking: call it off the event loop), so no parse's
+    time budget is spent on a worker's start."""
     key = (settings.upload_parse_workers, settings.upload_parse_memory_mb)
     with _lock:
         pool = _pools.get(key)
         if pool is None:
-            pool = _pools[key] = ProcessPoolExecutor(
+            pool = ProcessPoolExecutor(
                 settings.upload_parse_workers, mp_context=multiprocessing.get_context("spawn"),
-                initializer=_init_worker, initargs=(settings.upload_parse_memory_mb,))
+                initializer=_init_worker, initargs=(settings.upload_parse_memory_mb, os.getpid()))
+            for f in [pool.submit(_ready) for _ in range(settings.upload_parse_workers)]:
+                f.result()
+            _pools[key] = pool
         return pool
 
 
@@ -93,15 +114,10 @@ def _ready() -> bool:
 def warm_up(settings: Settings, wait: bool = False) -> None:
     """Start the pool's processes now (each imports the importers, some seconds), so the first
     upload does not wait for them; in the background unless `wait`."""
-    def start():
-        futures = [_pool(settings).submit(_ready) for _ in range(settings.upload_parse_workers)]
-        for f in futures:
-            f.result()
-
     if wait:
-        start()
+        _pool(settings)
     else:
-        threading.Thread(target=start, name="upload-parser-warm-up", daemon=True).start()
+        threading.Thread(target=_pool, args=(settings,), name="upload-parser-warm-up", daemon=True).start()
 
 
 def _discard(settings: Settings, pool: ProcessPoolExecutor) -> None:
@@ -129,13 +145,16 @@ async def parse_upload_bounded(settings: Settings, *args: Any) -> tuple:
     timeout_s, memory_mb = settings.upload_parse_timeout_s, settings.upload_parse_memory_mb
     async with _slot(settings):
         for attempt in range(2):  # a pool broken by a killed worker is replaced once
-            pool = _pool(settings)
+            loop = asyncio.get_running_loop()
+            pool = await loop.run_in_executor(None, _pool, settings)
             try:
-                future = asyncio.get_running_loop().run_in_executor(pool, _run, timeout_s, memory_mb, args)
-                data, summary, errors = await asyncio.wait_for(future, timeout_s + 5.0)
+                future = loop.run_in_executor(pool, _run, timeout_s, memory_mb, args)
+                # the worker's own timer refuses in time; this wait is the backstop for a worker stuck in C code
+                data, summary, errors = await asyncio.wait_for(future, 2 * timeout_s + 10.0)
             except asyncio.TimeoutError:
                 _discard(settings, pool)
-                raise ParseRefused(f"parsing took longer than {timeout_s:g} s", "upload_parse_timeout_s") from None
+                raise ParseRefused(f"parsing took longer than {timeout_s:g} s (the parser did not stop)",
+                                   "upload_parse_timeout_s") from None
             except BrokenProcessPool:
                 _discard(settings, pool)
                 if attempt:

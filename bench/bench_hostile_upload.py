@@ -65,15 +65,22 @@ def _resampled(d: dict, t: np.ndarray, n: int) -> bytes:
 
 async def one_round(base: str, body: bytes, n_uploads: int, interval_s: float) -> dict:
     health: list[float] = []
+    errors: list[str] = []
     done = asyncio.Event()
-    limits = httpx.Limits(max_connections=n_uploads + 20)
+    # idle connections expire before uvicorn's 5 s keep-alive does, so none is reused as the server closes it
+    limits = httpx.Limits(max_connections=n_uploads + 40, keepalive_expiry=2.0)
     async with httpx.AsyncClient(base_url=base, headers={"X-API-Key": KEY}, timeout=120, limits=limits) as http:
 
         async def probe():
             t0 = time.perf_counter()
-            r = await http.get("/api/v1/health")
+            try:
+                r = await http.get("/api/v1/health")
+            except httpx.HTTPError as exc:
+                errors.append(repr(exc))
+                return
             health.append(time.perf_counter() - t0)
-            assert r.status_code == 200, r.text
+            if r.status_code != 200:
+                errors.append(f"{r.status_code} {r.text[:100]}")
 
         async def poller():
             tasks, next_t = [], time.perf_counter()
@@ -98,7 +105,7 @@ async def one_round(base: str, body: bytes, n_uploads: int, interval_s: float) -
             await http.delete(f"/api/v1/measurements/{r['id']}")  # keep within the per-user quota
     (hostile, hostile_s), uploads = results[0], results[1:]
     bad = [r.status_code for r, _ in uploads if r.status_code != 201]
-    return {"health": health, "uploads_s": [s for _, s in uploads], "bad_uploads": bad,
+    return {"health": health, "health_errors": errors, "uploads_s": [s for _, s in uploads], "bad_uploads": bad,
             "hostile_status": hostile.status_code, "hostile_s": hostile_s,
             "hostile_reason": (hostile.json().get("errors") or [{}])[0].get("message", "")[:100]}
 
@@ -125,7 +132,8 @@ def main() -> int:
     print(f"{args.rounds} rounds: {args.uploads} uploads of {len(body) / 1e6:.2f} MB ({n_samples} samples) "
           f"+ 1 hostile C3D ({len(hostile_c3d())} B) each; cpus {os.cpu_count()}, load {os.getloadavg()[0]:.1f}")
     print(f"/health: n={len(health)} p50 {1e3 * statistics.median(health):.1f} ms, p99 {1e3 * _pct(health, 99):.1f} ms, "
-          f"max {1e3 * max(health):.1f} ms")
+          f"max {1e3 * max(health):.1f} ms; errors {sum(len(r['health_errors']) for r in rounds)} "
+          f"{[e for r in rounds for e in r['health_errors']][:3]}")
     print(f"uploads: p50 {statistics.median(uploads):.2f} s, max {max(uploads):.2f} s, "
           f"not 201: {[c for r in rounds for c in r['bad_uploads']]}")
     for i, r in enumerate(rounds):

@@ -1674,6 +1674,27 @@ components:
       - segments
       title: ExplicitSubject
       description: An explicit segment table (same columns as the seed's Table 3).
+    Grip:
+      properties:
+        x:
+          type: number
+          maximum: 0.5
+          minimum: -0.5
+          title: X
+          description: m, box centre ahead of the wrist
+        y:
+          type: number
+          maximum: 0.5
+          minimum: -0.5
+          title: Y
+          description: m, box centre above the wrist
+      additionalProperties: false
+      type: object
+      required:
+      - x
+      - y
+      title: Grip
+      description: 'Where the box sits relative to the hands: its centre relative to the wrist (m).'
     Health:
       properties:
         status:
@@ -2441,13 +2462,18 @@ components:
           anyOf:
           - type: string
             enum:
+            - human_lift
             - ankle_torque
             - dynamic_effort
             - tma_constraint
             - calibrated
           - $ref: '#/components/schemas/WeightedObjective'
           title: Objective
-          default: ankle_torque
+          description: 'The objective: "human_lift" (default preset: dynamic effort, the neutral posture
+            weighted more towards placement, a joint-limit penalty; docs/engine.md, "Objective"), "ankle_torque"
+            (seed eq. 14; the seed preset), "dynamic_effort", "tma_constraint", "calibrated", or {"weights":
+            {...}}.'
+          default: human_lift
         technique:
           type: string
           enum:
@@ -2459,6 +2485,29 @@ components:
             Arch Physiother 12:8; 0 full squat, 100 full stoop): "free" (the objective decides), "squat"
             (index at most 30) or "stoop" (index at least 90). docs/engine.md, "Technique".'
           default: free
+        grip:
+          anyOf:
+          - $ref: '#/components/schemas/Grip'
+          - type: string
+            enum:
+            - sides
+            - wrist
+          title: Grip
+          description: 'The box centre relative to the wrist, m (x forward, y up), or a named grip: "sides"
+            (default: hands on the lateral faces at the box centre''s height, the centre 3 cm ahead of
+            the wrist) or "wrist" (the seed''s box, centred on the wrist; the seed preset). The box''s
+            mass, its outline and its load moment at the wrist follow the grip; NIOSH H and V stay at
+            the hands.'
+        surfaces:
+          type: string
+          enum:
+          - derived
+          - none
+          title: Surfaces
+          description: 'The start and end surfaces as obstacles: "derived" (default: the surface each
+            box rests on, from the box''s outline at t = 0 and t = T; neither box nor body may pass into
+            it) or "none" (only the floor). docs/engine.md, "Surfaces".'
+          default: derived
         postures:
           anyOf:
           - $ref: '#/components/schemas/Postures'
@@ -2629,6 +2678,9 @@ components:
             - dynamic_effort
             - joint_acceleration
             - neutral_posture
+            - joint_limits
+            - placement_posture
+            - low_back
           type: object
           title: Weights
       additionalProperties: false

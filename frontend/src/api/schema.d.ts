@@ -585,6 +585,22 @@ export interface components {
             /** Toe X */
             toe_x?: number | null;
         };
+        /**
+         * Grip
+         * @description Where the box sits relative to the hands: its centre relative to the wrist (m).
+         */
+        Grip: {
+            /**
+             * X
+             * @description m, box centre ahead of the wrist
+             */
+            x: number;
+            /**
+             * Y
+             * @description m, box centre above the wrist
+             */
+            y: number;
+        };
         /** Health */
         Health: {
             /**
@@ -1068,9 +1084,10 @@ export interface components {
             ranges: "lifting" | "aaos";
             /**
              * Objective
-             * @default ankle_torque
+             * @description The objective: "human_lift" (default preset: dynamic effort, the neutral posture weighted more towards placement, a joint-limit penalty; docs/engine.md, "Objective"), "ankle_torque" (seed eq. 14; the seed preset), "dynamic_effort", "tma_constraint", "calibrated", or {"weights": {...}}.
+             * @default human_lift
              */
-            objective: ("ankle_torque" | "dynamic_effort" | "tma_constraint" | "calibrated") | components["schemas"]["WeightedObjective"];
+            objective: ("human_lift" | "ankle_torque" | "dynamic_effort" | "tma_constraint" | "calibrated") | components["schemas"]["WeightedObjective"];
             /**
              * Technique
              * @description Lifting technique at lift-off (t = 0), by the Stoop-Squat-Index (Schmid 2022, Arch Physiother 12:8; 0 full squat, 100 full stoop): "free" (the objective decides), "squat" (index at most 30) or "stoop" (index at least 90). docs/engine.md, "Technique".
@@ -1078,6 +1095,18 @@ export interface components {
              * @enum {string}
              */
             technique: "free" | "squat" | "stoop";
+            /**
+             * Grip
+             * @description The box centre relative to the wrist, m (x forward, y up), or a named grip: "sides" (default: hands on the lateral faces at the box centre's height, the centre 3 cm ahead of the wrist) or "wrist" (the seed's box, centred on the wrist; the seed preset). The box's mass, its outline and its load moment at the wrist follow the grip; NIOSH H and V stay at the hands.
+             */
+            grip?: components["schemas"]["Grip"] | ("sides" | "wrist");
+            /**
+             * Surfaces
+             * @description The start and end surfaces as obstacles: "derived" (default: the surface each box rests on, from the box's outline at t = 0 and t = T; neither box nor body may pass into it) or "none" (only the floor). docs/engine.md, "Surfaces".
+             * @default derived
+             * @enum {string}
+             */
+            surfaces: "derived" | "none";
             /** @description Observed postures, {"start": {joint: deg}, "end": {...}, "tolerance_deg": 1}: hard constraints at t = 0 and t = duration (docs/engine.md, "Observed postures"). `technique` stays beside it. */
             postures?: components["schemas"]["Postures"] | null;
             /** Transcription */

@@ -40,10 +40,19 @@ export const ERGONOMICS_FIELDS: NumField[] = [
   { path: "ergonomics.asymmetry_deg", label: "Asymmetry", unit: "°", min: 0, max: 180, step: 5 },
 ];
 
+/** A typed number as the user means it: the typographic minus "−" (U+2212, what word processors
+ * and some keyboards produce) reads as "-"; anything else that is not a plain number is NaN.
+ * The fields are text inputs, so what was typed stays on screen until the user changes it. */
+export function parseNumber(raw: string): number {
+  const s = raw.trim().replace(/\u2212/g, "-");
+  return s === "" ? NaN : Number(s);
+}
+
 /** The browser's verdict on one value, worded like pydantic's so both read the same. */
 export function checkNumber(f: NumField, raw: string): string | null {
   if (raw.trim() === "") return "Field required";
-  const v = Number(raw);
+  const v = parseNumber(raw);
+  if (Number.isNaN(v)) return `"${raw.trim()}" is not a number`;
   if (!Number.isFinite(v)) return "Input should be a finite number";
   if (f.integer && !Number.isInteger(v)) return "Input should be a valid integer";
   if (f.min !== undefined) {

@@ -6,7 +6,7 @@ import type { FieldError, JobView } from "../api/types";
 import { h } from "../dom";
 import {
   BOX_FIELDS, DURATION_FIELD, ERGONOMICS_FIELDS, N_NODES_FIELD, POINT_FIELDS, SCALED_FIELDS,
-  checkNumber, getPath, setPath, type NumField,
+  checkNumber, getPath, parseNumber, setPath, type NumField,
 } from "./fields";
 import { handsPanel, percentileChooser } from "./form_workplace";
 import { drawSchematic } from "./schematic";
@@ -30,8 +30,8 @@ const browserChecks = !new URLSearchParams(location.search).has("novalidate"); /
 function numInput(f: NumField): HTMLElement {
   const id = `field-${f.path}`;
   const input = h("input", {
-    id, name: f.path, type: "number", step: f.step, inputmode: "decimal",
-    min: f.min !== undefined && !f.minExclusive ? f.min : undefined, max: f.max,
+    // text, not type=number: the field shows what was typed ("−2", "abc") and checkNumber says why
+    id, name: f.path, type: "text", inputmode: f.integer ? "numeric" : "decimal", autocomplete: "off",
     "aria-describedby": `error-${f.path}`, "data-path": f.path,
   });
   return h("div", { class: "field" },
@@ -64,7 +64,8 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
   let base: Task = {};
   const schematic = h("div", { class: "schematic", id: "schematic", role: "img", "aria-label": "Schematic of the task to scale: box at start and end on its surface, NIOSH H and V marked, body outline, floor and feet" });
   const formError = h("div", { class: "form-error", id: "form-error", role: "alert" });
-  const submit = h("button", { type: "submit", id: "submit-task", class: "primary" }, "Solve");
+  const submit = h("button", { type: "submit", id: "submit-task", class: "primary", "aria-describedby": "submit-blocked" }, "Solve");
+  const blocked = h("span", { class: "error", id: "submit-blocked", "aria-live": "polite" });
   const subjectKind = h("div", { class: "field radios", role: "radiogroup", "aria-label": "Subject" },
     h("label", {}, h("input", { type: "radio", name: "subject-kind", value: "seed", id: "subject-seed", checked: true }), " Seed body (Table 3)"),
     h("label", {}, h("input", { type: "radio", name: "subject-kind", value: "scaled", id: "subject-scaled" }), " Scaled from stature and mass"),
@@ -112,7 +113,7 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     group("ergonomics", "NIOSH task inputs", ...ERGONOMICS_FIELDS.map(numInput),
       select("ergonomics.coupling", "Coupling", [["good", "Good"], ["fair", "Fair"], ["poor", "Poor"]])),
     formError,
-    h("div", { class: "actions" }, submit,
+    h("div", { class: "actions" }, submit, blocked,
       h("button", { type: "button", id: "reset-task", onclick: () => void resetToExample() }, "Reset to seed task")),
   );
   panel.append(h("h2", { id: "form-title" }, "Task"), form);
@@ -139,19 +140,19 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
   function task(): Task {
     const t: Task = structuredClone(base);
     t.name = byPath("name").value;
-    for (const f of activeNumFields()) setPath(t, f.path, Number(byPath(f.path).value));
+    for (const f of activeNumFields()) setPath(t, f.path, parseNumber(byPath(f.path).value));
     const mode = subjectMode();
     if (mode === "seed") t.subject = "seed";
-    else if (mode === "scaled") t.subject = { stature_m: Number(byPath("subject.stature_m").value), mass_kg: Number(byPath("subject.mass_kg").value), table: byPath("subject.table").value };
+    else if (mode === "scaled") t.subject = { stature_m: parseNumber(byPath("subject.stature_m").value), mass_kg: parseNumber(byPath("subject.mass_kg").value), table: byPath("subject.table").value };
     else if (mode === "percentile") t.subject = percentile.subject(byPath("subject.table").value);
     const obj = byPath("objective").value;
     if (obj !== "stored") t.objective = obj;
     t.technique = byPath("technique").value;
     const kind = byPath("transcription.kind").value;
-    t.transcription = kind === "collocation" ? { kind, n_nodes: Number(byPath("transcription.n_nodes").value) }
+    t.transcription = kind === "collocation" ? { kind, n_nodes: parseNumber(byPath("transcription.n_nodes").value) }
       : { kind: "paper", limit_checks: byPath("transcription.limit_checks").value };
     t.ergonomics = { ...(t.ergonomics ?? {}), coupling: byPath("ergonomics.coupling").value };
-    for (const f of ERGONOMICS_FIELDS) t.ergonomics[f.path.split(".")[1]] = Number(byPath(f.path).value);
+    for (const f of ERGONOMICS_FIELDS) t.ergonomics[f.path.split(".")[1]] = parseNumber(byPath(f.path).value);
     return t;
   }
 
@@ -181,13 +182,29 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     byPath("ergonomics.coupling").value = String(values.ergonomics.coupling);
     syncVisibility();
     hands.fromTask(task());
+    updateBlocked();
     redraw();
   }
 
   /** The subject changed: keep the hands where they are in the workplace (H, V), move x, y. */
   function keepHands(): void {
     writeModel(hands.toModel(task().subject));
-    hands.fromTask(task()); // the readout names the new ankle height
+    hands.readout(task()); // the readout names the new ankle height; the H and V fields keep what was typed
+  }
+
+  /** Every field whose value cannot be sent, with its reason: the hand fields always (a task
+   * solved from stale model-frame values would not be the one on screen), the rest unless
+   * ?novalidate hands the judging to the API. */
+  function blockers(): { label: string; message: string }[] {
+    const out: { label: string; message: string }[] = hands.check(task().subject);
+    if (browserChecks) for (const e of browserErrors()) out.push({ label: ALL_NUM.find((f) => f.path === e.field)?.label ?? e.field, message: e.message });
+    return out;
+  }
+
+  function updateBlocked(): boolean {
+    const b = blockers();
+    blocked.textContent = b.length ? `Not solved until fixed: ${b.map((x) => `${x.label} (${x.message})`).join("; ")}` : "";
+    return b.length > 0;
   }
 
   function clearErrors(): void {
@@ -198,6 +215,8 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
 
   function placeError(field: string, message: string): void {
     let path = field.replace(/^body\./, "");
+    // a model-frame wrist coordinate: also on the H or V field that was typed, in cm
+    hands.placeModelError(path, message, task().subject);
     for (;;) {
       const span = document.getElementById(`error-${path}`);
       if (span && form.contains(span)) {
@@ -215,7 +234,8 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     clearErrors();
     if (detail && errors.length === 0) formError.textContent = detail;
     for (const e of errors) placeError(e.field, e.message);
-    if (advanced.querySelector(".error:not(:empty)")) advanced.open = true; // a model-frame field is named
+    // a model-frame field is named that the H and V fields do not show
+    if (advanced.querySelector(".error:not(:empty)") && !hands.el.querySelector(".error:not(:empty)")) advanced.open = true;
     const first = form.querySelector<HTMLElement>('[aria-invalid="true"]');
     first?.focus();
   }
@@ -258,18 +278,24 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
       if (msg) el.setAttribute("aria-invalid", "true");
       else el.removeAttribute("aria-invalid");
     }
+    updateBlocked();
     redraw();
   });
   form.addEventListener("change", (ev) => {
     const el = ev.target as HTMLElement;
     syncVisibility();
     if (el instanceof HTMLInputElement && el.name === "subject-kind" || el.closest?.("#percentile-fields")) keepHands();
+    updateBlocked();
     redraw();
   });
   form.addEventListener("submit", async (ev) => {
     ev.preventDefault();
     const errs = browserChecks ? browserErrors() : [];
-    if (errs.length) return showErrors(errs);
+    if (errs.length) showErrors(errs);
+    if (updateBlocked()) { // refused: the task on screen is not one that can be sent
+      form.querySelector<HTMLElement>('[aria-invalid="true"]')?.focus();
+      return;
+    }
     clearErrors();
     submit.disabled = true;
     try {

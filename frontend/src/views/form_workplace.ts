@@ -3,8 +3,9 @@
 // view of the task's model-frame start/end (kept under "advanced"): every edit here is written
 // into those fields at once, and the JSON task is read from them (views/form.ts).
 import { fmt, h } from "../dom";
+import { parseNumber } from "./fields";
 import {
-  PERCENTILE_Z, POPULATION, PRESETS, fromWorkplace, percentileSubject, surfaceHandsV, toWorkplace,
+  PERCENTILE_Z, POPULATION, PRESETS, ankleHeightM, fromWorkplace, percentileSubject, surfaceHandsV, toWorkplace,
   type HandsAt,
 } from "./workplace";
 
@@ -12,10 +13,44 @@ type Task = Record<string, any>;
 type End = "start" | "end";
 
 function cmInput(id: string, label: string, hint: string): HTMLElement {
+  // a text field, not type=number: Chromium drops "−", "abc" and a half-typed "-" from a number
+  // field's value, and the form would then read (and send) something other than what is shown
   return h("div", { class: "field" },
     h("label", { for: id }, label, h("span", { class: "unit" }, " (cm)")),
-    h("input", { id, type: "number", step: 0.5, inputmode: "decimal", min: 0, "data-wp": id, "aria-describedby": `${id}-hint` }),
-    h("small", { class: "hint", id: `${id}-hint` }, hint));
+    h("input", { id, type: "text", inputmode: "decimal", autocomplete: "off", "data-wp": id, "aria-describedby": `${id}-hint ${id}-error` }),
+    h("small", { class: "hint", id: `${id}-hint` }, hint),
+    h("span", { class: "error", id: `${id}-error`, "aria-live": "polite" }));
+}
+
+const MODEL_LIMIT_M = 3; // |x|, |y| ≤ 3 m in the model frame (problem/task.py Point)
+
+/** Why a typed H or V (cm) cannot be used, in the user's units; null when it can. */
+export function handsReason(which: "H" | "V", raw: string, ankle_m: number): string | null {
+  if (raw.trim() === "") return `Enter ${which} in cm`;
+  const v = parseNumber(raw);
+  if (!Number.isFinite(v)) return `"${raw.trim()}" is not a number of cm`;
+  if (which === "H") {
+    if (v < 0) return "H is a distance from the ankles: 0 cm or more";
+    if (v > 100 * MODEL_LIMIT_M) return `H must be at most ${100 * MODEL_LIMIT_M} cm`;
+  } else {
+    if (v < 0) return "V is a height above the floor: 0 cm or more";
+    const vMax = 100 * (MODEL_LIMIT_M + ankle_m);
+    if (v > vMax) return `V must be at most ${fmt(vMax, 1)} cm above the floor`;
+  }
+  return null;
+}
+
+/** An API message about a model-frame wrist coordinate (m from the ankle joint), reworded for
+ * the H or V field the user typed (cm): every bound in the message is converted. */
+export function modelMessageInCm(axis: "x" | "y", message: string, ankle_m: number): string {
+  const which = axis === "x" ? "H" : "V";
+  const cm = (m: number) => (axis === "x" ? 100 * Math.abs(m) : 100 * (m + ankle_m));
+  const less = /less than or equal to (-?[\d.]+)/.exec(message);
+  if (less && (axis === "y" || Number(less[1]) >= 0)) return `${which} must be at most ${fmt(cm(Number(less[1])), 1)} cm${axis === "y" ? " above the floor" : ""}`;
+  const more = /greater than or equal to (-?[\d.]+)/.exec(message);
+  if (more && axis === "y") return `V must be at least ${fmt(cm(Number(more[1])), 1)} cm above the floor`;
+  if (more) return `H must be at most ${fmt(cm(Number(more[1])), 1)} cm`;
+  return message;
 }
 
 export interface HandsPanel {
@@ -25,6 +60,12 @@ export interface HandsPanel {
   /** The model-frame start/end for the H and V fields and `subject` (null: a field is not a number). */
   toModel(subject: unknown): Record<End, { x: number; y: number }> | null;
   isOwn(el: EventTarget | null): boolean;
+  /** Re-judge every H and V field for `subject`; the reasons of those that cannot be used. */
+  check(subject: unknown): { field: string; label: string; message: string }[];
+  /** An API error on `start.x` … `end.y` shown on the H or V field it comes from (false: not one). */
+  placeModelError(field: string, message: string, subject: unknown): boolean;
+  /** Only the readout (ankle height) follows the task; the fields keep what was typed. */
+  readout(task: Task): void;
 }
 
 export function handsPanel(currentTask: () => Task, apply: (p: Record<End, { x: number; y: number }>) => void): HandsPanel {
@@ -44,33 +85,57 @@ export function handsPanel(currentTask: () => Task, apply: (p: Record<End, { x: 
     readout);
   const input = (id: string) => el.querySelector<HTMLInputElement>(`#${id}`)!;
 
-  function show(wp: Record<End, HandsAt>, ankle_m: number): void {
-    for (const e of ["start", "end"] as End[]) {
-      input(`wp-${e}-H`).value = String(Math.round(wp[e].H_cm * 100) / 100);
-      input(`wp-${e}-V`).value = String(Math.round(wp[e].V_cm * 100) / 100);
-      // the unrounded numbers, for tests and the schematic (the fields show 0.01 cm)
-      input(`wp-${e}-H`).dataset.exact = String(wp[e].H_cm);
-      input(`wp-${e}-V`).dataset.exact = String(wp[e].V_cm);
-    }
+  const LABEL: Record<string, string> = { "wp-start-H": "Start H", "wp-start-V": "Start V", "wp-end-H": "End H", "wp-end-V": "End V" };
+  const setError = (id: string, message: string | null) => {
+    el.querySelector(`#${id}-error`)!.textContent = message ?? "";
+    if (message) input(id).setAttribute("aria-invalid", "true");
+    else input(id).removeAttribute("aria-invalid");
+  };
+
+  function showReadout(ankle_m: number): void {
     readout.textContent = `Model frame: origin at the ankle joint, ${fmt(ankle_m * 100, 1)} cm above the floor for this subject; `
       + "H = |x|, V = y + ankle height (as analysis.niosh reads them from the wrist path).";
   }
 
-  function read(e: End): HandsAt | null {
+  function show(wp: Record<End, HandsAt>, ankle_m: number): void {
+    for (const e of ["start", "end"] as End[]) {
+      for (const k of ["H", "V"] as const) {
+        const f = input(`wp-${e}-${k}`);
+        if (f === document.activeElement) continue; // never rewrite the field being typed in
+        const v = k === "H" ? wp[e].H_cm : wp[e].V_cm;
+        f.value = String(Math.round(v * 100) / 100);
+        f.dataset.exact = String(v); // the unrounded number, for tests and the schematic (the fields show 0.01 cm)
+        setError(f.id, null);
+      }
+    }
+    showReadout(ankle_m);
+  }
+  function read(e: End, subject: unknown): HandsAt | null {
+    const ah = ankleHeightM(subject);
     const exactOr = (id: string) => {
       const f = input(id);
-      const v = Number(f.value);
+      const v = parseNumber(f.value);
       // keep the unrounded number while the field still shows its rounding
       return f.dataset.exact !== undefined && Math.round(Number(f.dataset.exact) * 100) / 100 === v ? Number(f.dataset.exact) : v;
     };
-    if (input(`wp-${e}-H`).value.trim() === "" || input(`wp-${e}-V`).value.trim() === "") return null;
-    const H_cm = exactOr(`wp-${e}-H`), V_cm = exactOr(`wp-${e}-V`);
-    return Number.isFinite(H_cm) && Number.isFinite(V_cm) ? { H_cm, V_cm } : null;
+    for (const k of ["H", "V"] as const) if (handsReason(k, input(`wp-${e}-${k}`).value, ah) !== null) return null;
+    return { H_cm: exactOr(`wp-${e}-H`), V_cm: exactOr(`wp-${e}-V`) };
   }
 
   function toModel(subject: unknown): Record<End, { x: number; y: number }> | null {
-    const s = read("start"), e = read("end");
+    const s = read("start", subject), e = read("end", subject);
     return s && e ? { start: fromWorkplace(subject, s), end: fromWorkplace(subject, e) } : null;
+  }
+
+  function check(subject: unknown): { field: string; label: string; message: string }[] {
+    const ah = ankleHeightM(subject);
+    const out: { field: string; label: string; message: string }[] = [];
+    for (const id of Object.keys(LABEL)) {
+      const why = handsReason(id.endsWith("H") ? "H" : "V", input(id).value, ah);
+      setError(id, why);
+      if (why) out.push({ field: id, label: LABEL[id], message: why });
+    }
+    return out;
   }
 
   el.addEventListener("input", (ev) => {
@@ -86,6 +151,7 @@ export function handsPanel(currentTask: () => Task, apply: (p: Record<End, { x: 
     input("wp-end-V").value = String(Math.round(surfaceHandsV(p.to, task.subject, boxH) * 100) / 100);
     delete input("wp-start-V").dataset.exact;
     delete input("wp-end-V").dataset.exact;
+    check(task.subject);
     const m = toModel(task.subject);
     if (m) apply(m);
   });
@@ -99,6 +165,18 @@ export function handsPanel(currentTask: () => Task, apply: (p: Record<End, { x: 
     },
     toModel,
     isOwn: (t) => t instanceof HTMLElement && el.contains(t),
+    check,
+    placeModelError(field: string, message: string, subject: unknown): boolean {
+      const m = /^(start|end)\.(x|y)$/.exec(field);
+      if (!m) return false;
+      const id = `wp-${m[1]}-${m[2] === "x" ? "H" : "V"}`;
+      const span = el.querySelector(`#${id}-error`)!;
+      const text = modelMessageInCm(m[2] as "x" | "y", message, ankleHeightM(subject));
+      span.textContent = span.textContent ? `${span.textContent}; ${text}` : text;
+      input(id).setAttribute("aria-invalid", "true");
+      return true;
+    },
+    readout: (task: Task) => showReadout(ankleHeightM(task.subject ?? "seed")),
   };
 }
 

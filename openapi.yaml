@@ -1208,6 +1208,10 @@ components:
   schemas:
     Analysis:
       properties:
+        overall:
+          anyOf:
+          - $ref: '#/components/schemas/Overall'
+          - type: 'null'
         niosh:
           anyOf:
           - $ref: '#/components/schemas/Niosh'
@@ -1268,6 +1272,26 @@ components:
           - type: number
           - type: 'null'
           title: Min Cop Margin M
+        cop_x_m:
+          anyOf:
+          - items:
+              type: number
+            type: array
+          - type: 'null'
+          title: Cop X M
+          description: centre of pressure of body and box, x in the ankle frame (m)
+        verdict:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Verdict
+          description: the seed TMA (body without the box) against heel and toe; not a balance verdict
+        cop_verdict:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Cop Verdict
+          description: 'balance: the centre of pressure of body and box against heel and toe'
       additionalProperties: true
       type: object
       required:
@@ -1606,6 +1630,12 @@ components:
         site:
           type: string
           title: Site
+        dynamic_vs_static_note:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Dynamic Vs Static Note
+          description: why the dynamic and the static compression differ, in words
       additionalProperties: true
       type: object
       required:
@@ -1876,6 +1906,34 @@ components:
       - joint_torques_Nm
       title: Nodes
       description: The optimisation's own time sequences.
+    Overall:
+      properties:
+        level:
+          type: string
+          enum:
+          - ok
+          - warn
+          - high
+          - bad
+          title: Level
+          description: 'ok, warn, high, bad: green, amber, orange, red'
+        headline:
+          type: string
+          title: Headline
+        reasons:
+          items:
+            $ref: '#/components/schemas/Reason'
+          type: array
+          title: Reasons
+          description: worst first; ties in the order solver, niosh, low_back, strength, balance
+      additionalProperties: true
+      type: object
+      required:
+      - level
+      - headline
+      - reasons
+      title: Overall
+      description: 'The verdict on the task, read first: the worst level of its reasons (analysis/overall.py).'
     PaperTranscription:
       properties:
         kind:
@@ -1920,6 +1978,35 @@ components:
       - x
       - y
       title: Point
+    Reason:
+      properties:
+        topic:
+          type: string
+          enum:
+          - solver
+          - niosh
+          - low_back
+          - strength
+          - balance
+          title: Topic
+        level:
+          type: string
+          enum:
+          - ok
+          - warn
+          - high
+          - bad
+          title: Level
+        text:
+          type: string
+          title: Text
+      additionalProperties: true
+      type: object
+      required:
+      - topic
+      - level
+      - text
+      title: Reason
     Result:
       properties:
         task:

@@ -8,7 +8,7 @@ liftsim/analysis). Every model allows additional keys: a result may carry more t
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -114,6 +114,7 @@ class LowBack(_Open):
     action_limit_N: float
     max_limit_N: float
     site: str
+    dynamic_vs_static_note: str | None = Field(None, description="why the dynamic and the static compression differ, in words")
 
 
 class Balance(_Open):
@@ -122,9 +123,27 @@ class Balance(_Open):
     cop_margin_m: list[float] | None = Field(None, description=(
         "distance of the centre of pressure of body and box to the nearer of heel/toe; negative outside"))
     min_cop_margin_m: float | None = None
+    cop_x_m: list[float] | None = Field(None, description="centre of pressure of body and box, x in the ankle frame (m)")
+    verdict: str | None = Field(None, description="the seed TMA (body without the box) against heel and toe; not a balance verdict")
+    cop_verdict: str | None = Field(None, description="balance: the centre of pressure of body and box against heel and toe")
+
+
+class Reason(_Open):
+    topic: Literal["solver", "niosh", "low_back", "strength", "balance"]
+    level: Literal["ok", "warn", "high", "bad"]
+    text: str
+
+
+class Overall(_Open):
+    """The verdict on the task, read first: the worst level of its reasons (analysis/overall.py)."""
+
+    level: Literal["ok", "warn", "high", "bad"] = Field(description="ok, warn, high, bad: green, amber, orange, red")
+    headline: str
+    reasons: list[Reason] = Field(description="worst first; ties in the order solver, niosh, low_back, strength, balance")
 
 
 class Analysis(_Open):
+    overall: Overall | None = None
     niosh: Niosh | None = None
     low_back: LowBack | None = None
     balance: Balance | None = None

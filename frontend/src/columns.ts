@@ -14,6 +14,7 @@ export interface ColumnDef {
   kind: "number" | "bool" | "text";
   warn: number | null;
   bad: number | null;
+  high?: number | null;
   higher_is_worse: boolean;
   bad_at_limit: boolean;
   description: string;
@@ -59,13 +60,13 @@ export function display(key: string, v: unknown): string {
   return x.toPrecision(c.sig ?? 3).replace(/\.?0+e/, "e").replace(/(\.\d*?)0+$/, "$1").replace(/\.$/, "");
 }
 
-/** "ok" | "warn" | "bad" for a verdict column (its limits), else "". */
+/** "ok" | "warn" | "high" | "bad" for a verdict column (its limits), else "". */
 export function level(key: string, v: unknown): string {
   const c = defs.get(key);
-  if (!c || c.warn === null || c.bad === null || typeof v !== "number") return "";
+  if (!c || c.warn === null || c.bad === null || typeof v !== "number" || !Number.isFinite(v)) return "";
   if (c.higher_is_worse) {
     const bad = c.bad_at_limit ? v >= c.bad : v > c.bad;
-    return bad ? "bad" : v > c.warn ? "warn" : "ok";
+    return bad ? "bad" : c.high !== null && c.high !== undefined && v > c.high ? "high" : v > c.warn ? "warn" : "ok";
   }
   const bad = c.bad_at_limit ? v <= c.bad : v < c.bad;
   return bad ? "bad" : v < c.warn ? "warn" : "ok";

@@ -112,5 +112,6 @@ def test_analyse_summary_and_verdict_lines():
     a = analyse(make_result(squat_lift))
     assert set(a) >= {"niosh", "low_back", "balance", "joint_load", "summary", "verdicts"}
     assert a["summary"]["LI"] == a["niosh"]["LI"]
-    assert any(line.startswith("NIOSH: LI") for line in a["verdicts"])
-    assert any(line.startswith("Low back [L5/S1]") for line in a["verdicts"])
+    assert any(line.startswith("NIOSH lifting index") for line in a["verdicts"])
+    assert any(line.startswith("L5/S1 compression peaks at") for line in a["verdicts"])
+    assert a["verdicts"][:len(a["overall"]["reasons"])] == [r["text"] for r in a["overall"]["reasons"]]

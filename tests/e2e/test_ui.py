@@ -124,7 +124,8 @@ def test_seed_task_submitted_from_the_form_shows_its_result(svc, page):
     for j in JOINTS:
         assert [limits[f"{j}_min"], limits[f"{j}_max"]] == model["joint_torque_limits_Nm"][j]
     tma = chart_data(page, "tma")
-    assert tma["t"] == tr["t"] and tma["TMA"] == tr["tma"]
+    assert tma["t"] == tr["t"] and tma["seed TMA: body without the box"] == tr["tma"]
+    assert tma["centre of pressure (balance)"] == result["analysis"]["balance"]["cop_x_m"]
     assert set(tma["heel"]) == {model["heel_x"]} and set(tma["toe"]) == {model["toe_x"]}
     low_back = result["analysis"]["low_back"]
     compression = chart_data(page, "compression")

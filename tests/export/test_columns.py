@@ -36,10 +36,11 @@ def test_display_rounds_to_meaningful_digits(key, value, text):
 
 
 @pytest.mark.parametrize("key, value, lv", [
-    ("LI", 0.99, "ok"), ("LI", 1.0, "ok"), ("LI", 1.01, "warn"), ("LI", 2.99, "warn"), ("LI", 3.0, "bad"),
+    ("LI", 0.99, "ok"), ("LI", 1.0, "ok"), ("LI", 1.01, "warn"), ("LI", 1.56, "warn"), ("LI", 2.0, "warn"),
+    ("LI", 2.6, "high"), ("LI", 2.99, "high"), ("LI", 3.0, "bad"),
     ("peak_compression_N", 3400, "ok"), ("peak_compression_N", 3401, "warn"), ("peak_compression_N", 6400, "warn"),
-    ("peak_compression_N", 6401, "bad"), ("min_margin_m", 0.05, "ok"), ("min_margin_m", 0.01, "warn"),
-    ("min_margin_m", -0.001, "bad"), ("peak_torque_ratio", 0.5, "ok"), ("peak_torque_ratio", 1.0, "bad"),
+    ("peak_compression_N", 6401, "bad"), ("min_cop_margin_m", 0.05, "ok"), ("min_cop_margin_m", 0.01, "warn"),
+    ("min_cop_margin_m", -0.001, "bad"), ("min_margin_m", -0.05, None), ("peak_torque_ratio", 0.5, "ok"), ("peak_torque_ratio", 1.0, "bad"),
     ("objective", 5.0, None),
 ])
 def test_verdict_levels_follow_the_limits(key, value, lv):
@@ -68,9 +69,9 @@ def test_every_table_key_has_a_label_with_its_unit():
     for key in keys:
         assert heading(key) != key or key in ("LI",) or COLUMNS[key].kind == "text" or key.isupper()
     assert heading("peak_compression_N") == "Peak L5/S1 compression (N)"
-    assert heading("min_margin_m") == "Minimum TMA margin (body only) (cm)"
-    assert heading("min_cop_margin_m") == "Minimum balance margin (centre of pressure) (cm)"
-    assert heading("peak_torque_ratio") == "Peak joint torque (% of limit)"
+    assert heading("min_margin_m") == "Seed TMA: body without the box, to heel or toe (cm)"
+    assert heading("min_cop_margin_m") == "Balance: centre of pressure inside the feet (cm)"
+    assert heading("peak_torque_ratio") == "Strength used, worst joint (% of its limit)"
     # the sweep form's fields (frontend/src/views/sweep.ts, SWEEPABLE) are labelled too
     ts = (REPO / "frontend" / "src" / "views" / "sweep.ts").read_text()
     sweepable = re.findall(r'"([a-z_]+\.[a-z_.]+|duration)"', ts.split("export const SWEEPABLE")[1].split(";")[0])
@@ -104,7 +105,7 @@ def test_docs_document_the_csv_header():
     doc = (REPO / "docs" / "ergonomics.md").read_text()
     for _, label, unit in CSV_PATTERNS:
         assert f"| {label.format(j='<joint>', p='<point>', a='x / y')} | {unit} |" in doc, label
-    for key in ("LI", "peak_compression_N", "min_margin_m", "peak_torque_ratio"):
+    for key in ("LI", "peak_compression_N", "min_margin_m", "min_cop_margin_m", "peak_torque_ratio"):
         assert f"| `{key}` | {heading(key)} |" in doc, key
 
 

@@ -3,6 +3,7 @@ the report is a self-contained page (and renders in Chromium: test_report_browse
 
 import csv
 import io
+import re
 
 import pytest
 
@@ -59,8 +60,13 @@ def test_report_is_self_contained_with_verdicts_and_plots(result):
     # 4 key charts, the posture strip and the 3D still
     assert html.count("<svg") == 6 and html.count('aria-label="Postures over the lift"') == 1 and "<script" not in html
     assert html.count('aria-label="3D scene, side view"') == 1
-    assert "lifting index" in html and "3400 N" in html and "L5/S1 compression peak" in html and "Site: L5/S1" in html
+    assert "lifting index" in html and "3400 N" in html and "L5/S1 compression peaks" in html
     assert "Joint load" in html and "hip" in html
+    # one verdict first, then its reasons; no code names or JSON anywhere in the text
+    assert html.index("class=\"overall") < html.index("class=\"verdicts") < html.index("Task in workplace terms")
+    text = re.sub(r"<style>.*?</style>|<[^>]+>", " ", html, flags=re.S)
+    for code in ("de_leva_1996", "winter_2009", "ankle_torque", "limit_checks", "{\"", "seed eq.", "Transcription", "TMA margin"):
+        assert code not in text, code
 
 
 def test_csv_refuses_ragged_trajectories():

@@ -41,7 +41,12 @@ def test_report_renders_in_chromium(tmp_path):
             heads = page.locator("table th").all_inner_texts()
             assert "H, hands forward of the ankles (cm)" in heads and "HM (horizontal)" in heads
             assert "Recommended weight limit (kg)" in heads
-            assert "L5/S1 compression peak" in page.locator(".verdicts").inner_text()
+            assert "L5/S1 compression peaks" in page.locator(".verdicts").inner_text()
+            assert page.locator("p.overall").inner_text() in {"Acceptable: every reading is within its limits",
+                                                              "Caution: increased risk", "High risk: redesign recommended",
+                                                              "Not acceptable as designed: redesign needed"}
+            for code in ("de_leva_1996", "ankle_torque", '{"', "Transcription", "seed eq."):
+                assert code not in text, code
             cells = page.locator("table td.num").all_inner_texts()
             assert all(re.fullmatch(r"-?\d+(\.\d{1,2})?|n/a|\d+%|-?\d+ / -?\d+", c) for c in cells), cells
             pdf = page.pdf(format="A4")
@@ -70,8 +75,15 @@ def test_report_of_a_real_solve_prints_on_one_page(tmp_path, preset):
         try:
             page = browser.new_page()
             page.goto(page_file.as_uri())
-            for heading in ("Task in workplace terms", "3D scene, side view", "Verdicts", "Postures over the lift", "Key plots"):
+            for heading in ("Task in workplace terms", "3D scene, side view", "Verdict", "Postures over the lift", "Key plots"):
                 assert page.locator("h2", has_text=heading).count() == 1, heading
+            # the verdict opens the page; the text names no code or JSON
+            ys = [page.locator("h2", has_text=x).bounding_box()["y"] for x in ("Verdict", "Task in workplace terms")]
+            assert ys[0] < ys[1]
+            text = page.inner_text("body")
+            for code in ("de_leva_1996", "winter_2009", "ankle_torque", "dynamic_effort", "limit_checks", '{"', "null",
+                         "Transcription", "seed eq.", "_"):
+                assert code not in text, code
             for fmt in ("A4", "Letter"):
                 assert len(re.findall(rb"/Type\s*/Page[^s]", page.pdf(format=fmt))) == 1, fmt
         finally:

@@ -12,6 +12,7 @@ from liftsim.analysis.balance import balance
 from liftsim.analysis.joint_load import joint_load
 from liftsim.analysis.low_back import low_back
 from liftsim.analysis.niosh import niosh_from_result
+from liftsim.analysis.overall import overall
 
 
 def summary(analysis: dict[str, Any]) -> dict[str, Any]:
@@ -30,27 +31,18 @@ def summary(analysis: dict[str, Any]) -> dict[str, Any]:
 
 
 def verdicts(analysis: dict[str, Any]) -> list[str]:
-    """One line per verdict, as `liftsim solve` prints them."""
-    lines = []
+    """One line per reading, worst first (the reasons of `analysis.overall`), then the notes that
+    are not verdicts: the NIOSH scope and the seed's TMA (body without the box)."""
+    lines = [r["text"] for r in (analysis.get("overall") or overall(analysis))["reasons"]]
     n = analysis.get("niosh")
-    if n:
-        li = "n/a" if n["LI"] is None else f"{n['LI']:.2f}"
-        lines.append(f"NIOSH: LI {li} (RWL {n['RWL_kg']:.1f} kg at the {n['governing_end']}, load {n['load_kg']:.1f} kg): {n['reading']}")
-        if n.get("scope_note"):
-            lines.append(f"NIOSH scope: {n['scope_note']}")
+    if n and n.get("scope_note"):
+        lines.append(f"NIOSH scope: {n['scope_note']}")
     lb = analysis.get("low_back")
-    if lb:
-        s = lb.get("peak_static_compression_N")
-        extra = f"; static estimate {s:.0f} N" if s is not None else ""
-        lines.append(f"Low back [{lb['site']}]: {lb['verdict']} at t = {lb['peak_time_s']:.2f} s{extra}")
+    if lb and lb.get("dynamic_vs_static_note"):
+        lines.append(lb["dynamic_vs_static_note"])
     b = analysis.get("balance")
-    if b:
-        lines.append(f"Balance: {b['verdict']}")
-        if b.get("cop_verdict"):
-            lines.append(f"Balance: {b['cop_verdict']}")
-    jl = analysis.get("joint_load")
-    if jl and jl.get("peak_torque_ratio") is not None:
-        lines.append(f"Joint load: peak {100 * jl['peak_torque_ratio']:.0f}% of the limit at the {jl['peak_torque_joint']}")
+    if b and b.get("verdict"):
+        lines.append(f"Not a balance verdict: the {b['verdict']}")
     return lines
 
 
@@ -62,8 +54,9 @@ def analyse(result: dict[str, Any]) -> dict[str, Any]:
         "joint_load": joint_load(result),
     }
     analysis["summary"] = summary(analysis)
+    analysis["overall"] = overall(analysis, result.get("solver"))
     analysis["verdicts"] = verdicts(analysis)
     return analysis
 
 
-__all__ = ["analyse", "summary", "verdicts"]
+__all__ = ["analyse", "overall", "summary", "verdicts"]

@@ -1,5 +1,5 @@
-"""Balance margin: how far the total moment arm, and the centre of pressure, stay inside the
-base of support.
+"""Balance: how far the centre of pressure of body and box stays inside the feet (what the
+result calls balance), and the seed's total moment arm of the body alone beside it.
 
 Seed eq. (23): TMA(t) = (1/m_all) Σ m_i x_i(t), the COM x of the body's segments (the box is not
 in it, as in the seed). Prior work the seed cites constrains heel_x <= TMA <= toe_x; the margin
@@ -47,6 +47,25 @@ def centre_of_pressure(result: dict[str, Any]) -> dict[str, np.ndarray]:
     return {"cop_x_m": cop, "system_com_x_m": system_com, "vertical_reaction_N": R_y}
 
 
+def where_words(t_s: np.ndarray, margin: np.ndarray, x_m: np.ndarray, heel: float, toe: float,
+                inside: str, outside: str) -> str:
+    """When a point is outside heel–toe, in words true of every sample: "throughout" when it is
+    outside at all of them, "from t = first" and the time outside when only some, else how close
+    it came. `inside` / `outside` name the point's state ("stays on the feet", "is outside the feet")."""
+    t_s, margin, x_m = (np.asarray(v, dtype=float) for v in (t_s, margin, x_m))
+    k = int(np.argmin(margin))
+    nearer = "heel" if (x_m[k] - heel) <= (toe - x_m[k]) else "toe"
+    out = margin < 0
+    if not out.any():
+        return f"{inside}; closest {margin[k] * 100:.1f} cm to the {nearer} at t = {t_s[k]:.2f} s"
+    furthest = f"up to {-margin[k] * 100:.1f} cm beyond the {nearer}, at t = {t_s[k]:.2f} s"
+    if out.all():
+        return f"{outside} throughout ({furthest})"
+    first = int(np.argmax(out))
+    dt = np.diff(t_s, prepend=t_s[0])
+    return f"{outside} from t = {t_s[first]:.2f} s, {float(np.sum(dt[out])):.2f} s in all ({furthest})"
+
+
 def balance(result: dict[str, Any]) -> dict[str, Any]:
     traj, model = result["trajectory"], result["model"]
     heel, toe = float(model["heel_x"]), float(model["toe_x"])
@@ -56,20 +75,14 @@ def balance(result: dict[str, Any]) -> dict[str, Any]:
     i = int(np.argmin(m))
     nearer = "heel" if (tma[i] - heel) <= (toe - tma[i]) else "toe"
     half_base = (toe - heel) / 2.0
-    if m[i] < 0:
-        verdict = f"TMA leaves the base of support ({-m[i] * 100:.1f} cm beyond the {nearer}) at t = {t[i]:.2f} s"
-    else:
-        verdict = f"TMA stays inside the base of support; closest {m[i] * 100:.1f} cm to the {nearer} at t = {t[i]:.2f} s"
+    # the seed's index, not a balance verdict: a body holding a box ahead leans back by design
+    verdict = "seed TMA (body without the box) " + where_words(
+        t, m, tma, heel, toe, "stays between heel and toe", "is outside heel–toe")
     cp = centre_of_pressure(result)
     cop_m = margin_m(cp["cop_x_m"], heel, toe)
     k = int(np.argmin(cop_m))
-    cop_nearer = "heel" if (cp["cop_x_m"][k] - heel) <= (toe - cp["cop_x_m"][k]) else "toe"
-    if cop_m[k] < 0:
-        cop_verdict = (f"the centre of pressure leaves the feet ({-cop_m[k] * 100:.1f} cm beyond the {cop_nearer}) "
-                       f"at t = {t[k]:.2f} s")
-    else:
-        cop_verdict = (f"the centre of pressure (body and box) stays on the feet; closest {cop_m[k] * 100:.1f} cm "
-                       f"to the {cop_nearer} at t = {t[k]:.2f} s")
+    cop_verdict = "the centre of pressure of body and box " + where_words(
+        t, cop_m, cp["cop_x_m"], heel, toe, "stays on the feet", "is outside the feet")
     return {
         "margin_m": m.tolist(),
         "min_margin_m": float(m[i]),

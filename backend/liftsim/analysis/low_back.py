@@ -59,6 +59,26 @@ def verdict(peak_N: float) -> str:
     return f"peak compression {peak_N:.0f} N exceeds the 6400 N upper limit"
 
 
+def compression_note(lb: dict[str, Any]) -> str:
+    """Why the dynamic and the static compression of one lift differ, with the numbers at the
+    sample where they differ most: the dynamic figure adds the inertia of everything above L5/S1
+    (trunk, head, arms, box) to its weight, so it is higher while those parts speed up upwards and
+    lower while they slow down (the end of a lift); the static one is the weight at the same posture."""
+    dyn = np.asarray(lb.get("compression_N") or [], dtype=float)
+    sta = np.asarray(lb.get("static_compression_N") or [], dtype=float)
+    peak_d, peak_s = lb["peak_compression_N"], lb.get("peak_static_compression_N")
+    head = f"Dynamic compression peaks at {peak_d:.0f} N, the static estimate at the same postures at {peak_s:.0f} N"
+    if dyn.size == 0 or dyn.size != sta.size:
+        return head + ": the dynamic figure adds the inertia of trunk, arms and box to their weight."
+    k = int(np.argmax(np.abs(dyn - sta)))
+    when = "slow down" if dyn[k] < sta[k] else "speed up"
+    t_k = (lb.get("t_s") or [None] * dyn.size)[k]
+    at = f" at t = {t_k:.2f} s" if t_k is not None else ""
+    return (f"{head}. They differ most{at} ({dyn[k]:.0f} against {sta[k]:.0f} N): the dynamic figure adds the "
+            f"inertia of trunk, arms and box to their weight, and there they {when}, "
+            f"{'unloading' if dyn[k] < sta[k] else 'loading'} the back; the static estimate is the weight alone.")
+
+
 def _hip_based(traj: dict[str, Any], t: np.ndarray, trunk_from_vertical: np.ndarray,
                upper_weight_N: float, load_weight_N: float) -> dict[str, Any]:
     moment = np.asarray(traj["joint_torques_Nm"]["hip"], dtype=float)
@@ -88,7 +108,7 @@ def low_back(result: dict[str, Any], split: lumbar.TrunkSplit | None = None) -> 
     moment, comp = dyn["moment_Nm"], compression_from_axial_N(dyn["moment_Nm"], dyn["axial_N"])
     s_moment, s_comp = sta["moment_Nm"], compression_from_axial_N(sta["moment_Nm"], sta["axial_N"])
     i, j = int(np.argmax(comp)), int(np.argmax(s_comp))
-    return {
+    out = {
         "site": SITE,
         "site_source": lumbar.SOURCE,
         "method": ("single equivalent muscle (Chaffin et al. 2006): F_c = |M|/0.05 m + axial force; M and the "
@@ -105,6 +125,7 @@ def low_back(result: dict[str, Any], split: lumbar.TrunkSplit | None = None) -> 
         "axial_force_N": dyn["axial_N"].tolist(),
         "shear_force_N": dyn["shear_N"].tolist(),
         "compression_N": comp.tolist(),
+        "t_s": t.tolist(),
         "peak_compression_N": float(comp[i]),
         "peak_time_s": float(t[i]),
         "peak_moment_Nm": float(moment[np.argmax(np.abs(moment))]),
@@ -118,6 +139,9 @@ def low_back(result: dict[str, Any], split: lumbar.TrunkSplit | None = None) -> 
         "peak_static_compression_N": float(s_comp[j]),
         "peak_static_time_s": float(t[j]),
         "dynamic_over_static": float(comp[i] / s_comp[j]) if s_comp[j] > 0 else None,
+        "dynamic_vs_static_note": "",
         "hip_based": _hip_based(traj, t, trunk_from_vertical, sum(masses.get(n, 0.0) for n in UPPER_BODY) * g,
                                 box_mass * g),
     }
+    out["dynamic_vs_static_note"] = compression_note(out)
+    return out

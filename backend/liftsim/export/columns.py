@@ -9,9 +9,10 @@ significant digits where no step is meaningful. Rounding follows what the number
 forces to 10 N, lengths to 1 mm, percent of a limit to 1 %, LI to 0.01, multipliers to the
 manual's two decimals. `limits` colour a verdict column: `ok` below `warn`, `warn` from `warn`
 to `bad`, `bad` from `bad` on (reversed when `higher_is_worse` is false):
-- LI 1 and 3 (NIOSH Applications Manual, section 1.4);
+- LI 1 and 3 (NIOSH Applications Manual, section 1.4), orange from 2 (analysis/overall.py);
 - compression 3400 and 6400 N (3DSSPP's NIOSH action and upper limits);
-- balance margin 2 cm and 0 (outside the base of support);
+- balance margin (centre of pressure of body and box) 2 cm and 0 (outside the feet); the seed's
+  TMA margin (body without the box) has no colour: it is the seed's index, not balance;
 - joint torque 80 % and 99 % of its limit, the bands the report has always used.
 """
 
@@ -21,6 +22,8 @@ import math
 import re
 from dataclasses import asdict, dataclass
 from typing import Any
+
+from liftsim.analysis.overall import BALANCE_WARN_M, LI_BANDS, STRENGTH_BANDS
 
 
 @dataclass(frozen=True)
@@ -34,6 +37,7 @@ class Column:
     kind: str = "number"  # number | bool | text
     warn: float | None = None
     bad: float | None = None
+    high: float | None = None  # an orange band between warn and bad (higher_is_worse columns)
     higher_is_worse: bool = True
     bad_at_limit: bool = True  # is a value equal to `bad` already bad?
     description: str = ""
@@ -44,20 +48,21 @@ class Column:
 
 
 _SUMMARY = [
-    Column("LI", "NIOSH lifting index", step=0.01, warn=1.0, bad=3.0,
+    Column("LI", "NIOSH lifting index", step=0.01, warn=LI_BANDS[0], high=LI_BANDS[1], bad=LI_BANDS[2],
            description="load / the smaller RWL (origin, destination)"),
     Column("RWL_kg", "Recommended weight limit", "kg", step=0.1, description="the smaller RWL"),
     Column("peak_compression_N", "Peak L5/S1 compression", "N", step=10, warn=3400, bad=6400, bad_at_limit=False,
            description="dynamic, single equivalent muscle"),
     Column("peak_static_compression_N", "Peak L5/S1 compression, static", "N", step=10, warn=3400, bad=6400,
            bad_at_limit=False, description="same postures, no inertia"),
-    Column("min_margin_m", "Minimum TMA margin (body only)", "cm", scale=100, step=0.1, warn=2.0 / 100, bad=0.0,
-           higher_is_worse=False, bad_at_limit=False,
-           description="seed eq. (23): the COM of the body without the box, to the nearer of heel and toe; negative is outside"),
-    Column("min_cop_margin_m", "Minimum balance margin (centre of pressure)", "cm", scale=100, step=0.1,
-           warn=2.0 / 100, bad=0.0, higher_is_worse=False, bad_at_limit=False,
-           description="centre of pressure of body and box to the nearer of heel and toe; negative: the feet would tip"),
-    Column("peak_torque_ratio", "Peak joint torque", "% of limit", scale=100, step=1, warn=0.80, bad=0.99,
+    Column("min_margin_m", "Seed TMA: body without the box, to heel or toe", "cm", scale=100, step=0.1,
+           description="seed eq. (23): the COM of the body without the box, to the nearer of heel and toe; "
+                       "negative is outside; not a balance verdict (a body holding a box ahead leans back)"),
+    Column("min_cop_margin_m", "Balance: centre of pressure inside the feet", "cm", scale=100, step=0.1,
+           warn=BALANCE_WARN_M, bad=0.0, higher_is_worse=False, bad_at_limit=False,
+           description="smallest distance of the centre of pressure of body and box to heel or toe; negative: outside the feet"),
+    Column("peak_torque_ratio", "Strength used, worst joint", "% of its limit", scale=100, step=1,
+           warn=STRENGTH_BANDS[0], bad=STRENGTH_BANDS[1],
            description="largest |torque| / limit on the side of its sign, any joint"),
     Column("peak_torque_joint", "Joint at peak torque", kind="text"),
     Column("success", "Solver converged", kind="bool"),
@@ -146,13 +151,13 @@ def display(key: str, value: Any) -> str:
 
 
 def level(key: str, value: Any) -> str | None:
-    """`ok`, `warn` or `bad` for a verdict column, else None."""
+    """`ok`, `warn`, `high` or `bad` for a verdict column, else None."""
     c = COLUMNS.get(key)
     if c is None or c.warn is None or c.bad is None or isinstance(value, bool) or not isinstance(value, (int, float)):
         return None
     if c.higher_is_worse:
         bad = value >= c.bad if c.bad_at_limit else value > c.bad
-        return "bad" if bad else ("warn" if value > c.warn else "ok")
+        return "bad" if bad else ("high" if c.high is not None and value > c.high else "warn" if value > c.warn else "ok")
     bad = value <= c.bad if c.bad_at_limit else value < c.bad
     return "bad" if bad else ("warn" if value < c.warn else "ok")
 

@@ -9,7 +9,10 @@ import json
 from html import escape
 from typing import Any
 
+from liftsim.analysis.low_back import compression_note
+from liftsim.analysis.overall import overall
 from liftsim.export.columns import display, heading, level
+from liftsim.export.words import method_words, objective_words, technique_words
 from liftsim.export.report_figures import assumptions_paragraph, posture_strip_svg, scene_still_svg, workplace_rows
 from liftsim.export.svg import line_plot
 
@@ -25,7 +28,8 @@ th { background: #f0f0f0; } .num { text-align: right; font-variant-numeric: tabu
 .top { display: grid; grid-template-columns: 1.25fr 0.95fr; gap: 4mm; } .still svg, svg.still { width: 100%; height: auto; max-height: 50mm; }
 svg.strip { width: 100%; height: auto; max-height: 21mm; } .small td, .small th { font-size: 7.5pt; }
 .assume { font-size: 7.5pt; color: #222; margin: 1.5mm 0 0; }
-.ok { color: #1a7f37; } .warn { color: #b35900; } .bad { color: #c62828; font-weight: bold; }
+.ok { color: #1a7f37; } .warn { color: #8a5a00; } .high { color: #b45309; font-weight: bold; } .bad { color: #c62828; font-weight: bold; }
+p.overall { font-size: 11pt; margin: 1mm 0; }
 .verdicts li { margin: 0.5mm 0; } .note { font-size: 8pt; color: #444; }
 @media print { body { max-width: none; font-size: 7.5pt; } h1 { font-size: 12pt; margin: 0; } h2 { font-size: 9pt; margin: 1.5mm 0 0.5mm; }
   p { margin: 0.8mm 0; } .verdicts { margin: 0.5mm 0; padding-left: 5mm; } .assume, .note { font-size: 6.8pt; }
@@ -41,31 +45,16 @@ def _pct(v: float | None) -> str:
     return "n/a" if v is None else f"{100 * v:.0f}%"
 
 
-def _cls(level: str) -> str:
-    return {"ok": "ok", "warn": "warn", "bad": "bad"}[level]
-
-
-def _task_items(task: dict[str, Any]) -> list[tuple[str, str]]:
-    box, start, end = task.get("box", {}), task.get("start", {}), task.get("end", {})
-    rows = [("Box", f"{box.get('depth')} × {box.get('height')} m, {box.get('mass')} kg"),
-            ("Start (wrist)", f"x {_f(start.get('x'), '.3f')} m, y {_f(start.get('y'), '.3f')} m"),
-            ("End (wrist)", f"x {_f(end.get('x'), '.3f')} m, y {_f(end.get('y'), '.3f')} m"),
-            ("Duration", f"{task.get('duration')} s"),
-            ("Subject", json.dumps(task.get("subject", "seed"))),
-            ("Objective", json.dumps(task.get("objective"))),
-            ("Transcription", json.dumps(task.get("transcription"))),
-            ("NIOSH inputs", json.dumps(task.get("ergonomics")))]
-    return rows
-
-
-def _task_rows(task: dict[str, Any]) -> str:
-    return "".join(f"<tr><th>{escape(k)}</th><td>{escape(str(v))}</td></tr>" for k, v in _task_items(task))
+def _cls(level: str | None) -> str:
+    return {"ok": "ok", "warn": "warn", "high": "high", "bad": "bad"}.get(level or "", "")
 
 
 def _task_line(task: dict[str, Any]) -> str:
-    """The task as entered (model frame), in one line: what reproduces the result."""
-    skip = {"Box", "Duration"}
-    return "; ".join(f"<b>{escape(k)}</b> {escape(str(v))}" for k, v in _task_items(task) if k not in skip)
+    """How the lift was predicted, in words (the task's JSON is the result's download)."""
+    parts = [("Objective", objective_words(task.get("objective", "ankle_torque"))),
+             ("Technique", technique_words(task.get("technique"))),
+             ("Solved by", method_words(task))]
+    return "; ".join(f"<b>{escape(k)}</b>: {escape(v)}" for k, v in parts)
 
 
 def _rows(rows: list[tuple[str, str]]) -> str:
@@ -116,36 +105,26 @@ def _active_text(active: Any) -> str:
 
 
 def _verdict_items(a: dict[str, Any]) -> str:
-    n, lb, bal, jl = a["niosh"], a["low_back"], a["balance"], a["joint_load"]
-    li = n["LI"]
-    li_level = "bad" if li is None else level("LI", li)
-    peak = lb["peak_compression_N"]
-    lb_level = level("peak_compression_N", peak)
-    bal_level = level("min_margin_m", bal["min_margin_m"])
-    ptr = jl.get("peak_torque_ratio")
-    jl_level = "ok" if ptr is None else level("peak_torque_ratio", ptr)
-    static = lb.get("peak_static_compression_N")
-    items = [
-        (li_level, f"NIOSH lifting index <b>{_f(li)}</b> (RWL {n['RWL_kg']:.1f} kg at the {n['governing_end']}, "
-                   f"load {n['load_kg']:.1f} kg): {escape(n['reading'])}"),
-        (lb_level, f"L5/S1 compression peak <b>{display('peak_compression_N', peak)} N</b> at t = {lb['peak_time_s']:.2f} s "
-                   f"(action limit 3400 N, upper limit 6400 N); static estimate at the same postures "
-                   f"{display('peak_static_compression_N', static)} N. Site: {escape(lb['site'])}."),
-        (bal_level, f"Balance: minimum margin <b>{display('min_margin_m', bal['min_margin_m'])} cm</b> to the {bal['nearer_bound']} "
-                    f"at t = {bal['min_margin_time_s']:.2f} s. {escape(bal['verdict'])}."),
-        (jl_level, f"Joint load: peak <b>{display('peak_torque_ratio', ptr)}%</b> of the torque limit"
-                   f"{' at the ' + escape(jl['peak_torque_joint']) if jl.get('peak_torque_joint') else ''}."),
-    ]
+    """The overall verdict's reasons, worst first (analysis/overall.py), then the notes."""
+    o = a.get("overall") or overall(a)
+    items = [(r["level"], escape(r["text"])) for r in o["reasons"]]
+    lb, bal = a.get("low_back") or {}, a.get("balance") or {}
+    if lb.get("peak_static_compression_N") is not None:
+        items.append(("", escape(lb.get("dynamic_vs_static_note") or compression_note(lb))))
+    if bal.get("verdict"):
+        items.append(("", f"Not a balance verdict: the {escape(bal['verdict'])}"))
     return "".join(f"<li class='{_cls(lv)}'>{txt}</li>" for lv, txt in items)
 
 
 def _plots(result: dict[str, Any], a: dict[str, Any]) -> str:
     traj, model = result["trajectory"], result["model"]
     t = traj["t"]
+    cop = (a.get("balance") or {}).get("cop_x_m")
+    balance_lines = ({"centre of pressure": cop} if cop else {}) | {"seed TMA: body without the box": traj["tma"]}
     plots = [
         line_plot(t, traj["joint_angles_deg"], title="Joint angles", xlabel="t (s)", ylabel="deg"),
         line_plot(t, traj["joint_torques_Nm"], title="Net joint torques (inverse dynamics)", xlabel="t (s)", ylabel="N·m"),
-        line_plot(t, {"TMA": traj["tma"]}, title="Total moment arm (seed eq. 23)", xlabel="t (s)", ylabel="m",
+        line_plot(t, balance_lines, title="Balance: centre of pressure between heel and toe", xlabel="t (s)", ylabel="m",
                   hlines={"heel": model["heel_x"], "toe": model["toe_x"]}),
     ]
     lb = a["low_back"]
@@ -162,20 +141,20 @@ def report_html(result: dict[str, Any]) -> str:
     a = result["analysis"]
     task, solver = result.get("task") or {}, result.get("solver") or {}
     ok = solver.get("success")
-    status = (f"<span class='{'ok' if ok else 'bad'}'>{'converged' if ok else 'did NOT converge'}</span> "
-              f"({escape(str(solver.get('status')))}, {solver.get('iterations')} iterations, "
-              f"objective {_f(solver.get('objective'), '.4g')}, solve {_f(solver.get('solve_time_s'), '.2f')} s)")
+    status = (f"{'converged' if ok else 'did not converge'} in {solver.get('iterations')} iterations, "
+              f"{_f(solver.get('solve_time_s'), '.2f')} s")
+    o = a.get("overall") or overall(a)
     still_svg, still_t = scene_still_svg(result)
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>LiftSim report: {escape(str(task.get('name', 'lift')))}</title>
 <style>{CSS}</style></head>
 <body>
 <h1>LiftSim report: {escape(str(task.get('name', 'lift')))}</h1>
-<p>Predicted lift, solver {status}.</p>
+<h2>Verdict</h2><p class="overall {_cls(o['level'])}"><b>{escape(o['headline'])}</b></p>
+<ul class="verdicts">{_verdict_items(a)}</ul>
 <div class="top"><div><h2>Task in workplace terms</h2><table>{_rows(workplace_rows(result))}</table>
-<p class="note">As entered (model frame, wrist from the ankle joint): {_task_line(task)}</p></div>
+<p class="note">{_task_line(task)}</p></div>
 <div class="still"><h2>3D scene, side view (t = {still_t:.2f} s, highest joint load)</h2>{still_svg}</div></div>
-<h2>Verdicts</h2><ul class="verdicts">{_verdict_items(a)}</ul>
 <h2>NIOSH Revised Lifting Equation (H, V from the predicted wrist path)</h2>{_niosh_table(a['niosh'])}
 <p class="note">D = {a['niosh']['D_cm']:.1f} cm. FM: {escape(a['niosh']['origin']['FM_note'])} (origin),
 {escape(a['niosh']['destination']['FM_note'])} (destination).
@@ -187,6 +166,7 @@ def report_html(result: dict[str, Any]) -> str:
 <p class="note">Sources: Waters et al. (1993) Ergonomics 36:749; NIOSH Applications Manual for the Revised Lifting
 Equation, Pub. 94-110; Chaffin, Andersson &amp; Martin, Occupational Biomechanics (single equivalent muscle, 5 cm
 moment arm); 3DSSPP compression limits 3400 / 6400 N. L5/S1 is placed on the trunk from de Leva (1996) and
-Dumas et al. (2007), as reprinted by Dumas &amp; Wojtusch (2018), and loaded top-down by Newton-Euler. Balance: seed eq. (23) TMA against heel and toe.</p>
+Dumas et al. (2007), as reprinted by Dumas &amp; Wojtusch (2018), and loaded top-down by Newton-Euler. Balance: the centre of
+pressure of body and box against heel and toe. Predicted by optimisation; solver {status}.</p>
 </body></html>
 """

@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from liftsim.analysis.niosh import hand_position_cm
+from liftsim.export.words import method_words, objective_words, subject_words
 from liftsim.scene.describe import HEAD_RADIUS_M, RADII_M, body_scale
 from liftsim.scene.geometry import surfaces, torque_share_color, torque_shares
 
@@ -146,7 +147,7 @@ def workplace_rows(result: dict[str, Any]) -> list[tuple[str, str]]:
         return f"H {H:.0f} cm, V {V:.0f} cm (box on {on})"
     subject = task.get("subject") or "default"
     if isinstance(subject, dict) and "stature_m" in subject:
-        who = f"{subject['stature_m']:.2f} m, {subject['mass_kg']:.0f} kg, scaled by {subject.get('table', 'de_leva_1996')}"
+        who = subject_words(subject)
     elif subject == "seed":
         who = f"seed Table 3 body ({model.get('total_mass', sum(b['mass'] for b in model['bodies'])):.1f} kg as printed)"
     else:
@@ -167,7 +168,6 @@ def assumptions_paragraph(result: dict[str, Any]) -> str:
     model, task = result["model"], result.get("task") or {}
     mass = float(model.get("total_mass", sum(b["mass"] for b in model["bodies"])))
     obj = task.get("objective", "ankle_torque")
-    tr = task.get("transcription") or {}
     seed_body = task.get("subject") == "seed"
     body = ("the seed's Table 3 as printed, heavier than the seed's 65 kg subjects" if seed_body
             else "the chosen subject scaled from stature and mass, feet excluded")
@@ -177,8 +177,7 @@ def assumptions_paragraph(result: dict[str, Any]) -> str:
         "and no lumbar joint: the trunk is one rigid segment, on which L5/S1 is placed from published segment data "
         f"and loaded top-down by Newton–Euler. The body is {mass:.1f} kg ({escape(body)}). "
         "The motion is predicted by optimisation, not measured "
-        f"(objective {escape(obj if isinstance(obj, str) else 'weighted')}, {escape(str(tr.get('kind', 'paper')))} transcription, "
-        f"limits checked: {escape(str(tr.get('limit_checks', 'n/a')))}; ranges of motion: {escape(str(task.get('ranges', 'n/a')))}): "
+        f"(objective: {escape(objective_words(obj))}; solved by {escape(method_words(task))}): "
         "one plausible lift, not the worker's own. H and V are read from the predicted wrist path, from the ankle joint "
         "and the floor. Departures from the seed: anatomical joint angles; the box's inertial force added to its weight, "
         "its centre at the wrist; heel–toe bounds, ranges of motion and joint torque limits (Robert et al. 2013, both "

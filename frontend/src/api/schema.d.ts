@@ -395,6 +395,7 @@ export interface components {
     schemas: {
         /** Analysis */
         Analysis: {
+            overall?: components["schemas"]["Overall"] | null;
             niosh?: components["schemas"]["Niosh"] | null;
             low_back?: components["schemas"]["LowBack"] | null;
             balance?: components["schemas"]["Balance"] | null;
@@ -430,6 +431,21 @@ export interface components {
             cop_margin_m?: number[] | null;
             /** Min Cop Margin M */
             min_cop_margin_m?: number | null;
+            /**
+             * Cop X M
+             * @description centre of pressure of body and box, x in the ankle frame (m)
+             */
+            cop_x_m?: number[] | null;
+            /**
+             * Verdict
+             * @description the seed TMA (body without the box) against heel and toe; not a balance verdict
+             */
+            verdict?: string | null;
+            /**
+             * Cop Verdict
+             * @description balance: the centre of pressure of body and box against heel and toe
+             */
+            cop_verdict?: string | null;
         } & {
             [key: string]: unknown;
         };
@@ -654,6 +670,11 @@ export interface components {
             max_limit_N: number;
             /** Site */
             site: string;
+            /**
+             * Dynamic Vs Static Note
+             * @description why the dynamic and the static compression differ, in words
+             */
+            dynamic_vs_static_note?: string | null;
         } & {
             [key: string]: unknown;
         };
@@ -829,6 +850,27 @@ export interface components {
             [key: string]: unknown;
         };
         /**
+         * Overall
+         * @description The verdict on the task, read first: the worst level of its reasons (analysis/overall.py).
+         */
+        Overall: {
+            /**
+             * Level
+             * @description ok, warn, high, bad: green, amber, orange, red
+             * @enum {string}
+             */
+            level: "ok" | "warn" | "high" | "bad";
+            /** Headline */
+            headline: string;
+            /**
+             * Reasons
+             * @description worst first; ties in the order solver, niosh, low_back, strength, balance
+             */
+            reasons: components["schemas"]["Reason"][];
+        } & {
+            [key: string]: unknown;
+        };
+        /**
          * PaperTranscription
          * @description Seed section 3: 5 spline control points per joint, 10 time sequences, 75 variables.
          */
@@ -858,6 +900,23 @@ export interface components {
              * @description m, ankle frame, +y up
              */
             y: number;
+        };
+        /** Reason */
+        Reason: {
+            /**
+             * Topic
+             * @enum {string}
+             */
+            topic: "solver" | "niosh" | "low_back" | "strength" | "balance";
+            /**
+             * Level
+             * @enum {string}
+             */
+            level: "ok" | "warn" | "high" | "bad";
+            /** Text */
+            text: string;
+        } & {
+            [key: string]: unknown;
         };
         /**
          * Result

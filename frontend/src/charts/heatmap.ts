@@ -1,5 +1,7 @@
-// SVG heat map of one sweep column over two axes: cells coloured on a perceptually ordered
-// ramp (viridis stops), value printed in each cell, missing points hatched.
+// SVG heat map of one sweep column over two axes, value printed in each cell, missing points
+// hatched. A verdict column's cells take the table's band colours (ok, warn, high, bad: green,
+// amber, orange, red, from `band`), so the map and the table never disagree; other columns are
+// coloured on a perceptually ordered ramp (viridis stops).
 import { clear, h, svg } from "../dom";
 
 const VIRIDIS = ["#440154", "#3b528b", "#21918c", "#5ec962", "#fde725"];
@@ -23,7 +25,11 @@ export interface HeatData {
   format?: (v: number) => string; // cell and legend text (default: 3 significant digits)
   xFormat?: (v: number) => string;
   yFormat?: (v: number) => string;
+  band?: (v: number) => string; // "ok" | "warn" | "high" | "bad" | "" (no verdict limits)
 }
+
+export const BAND_FILL: Record<string, string> = { ok: "#cfe9d6", warn: "#f6dc9a", high: "#f4b183", bad: "#ec9a94" };
+const BAND_WORD: Record<string, string> = { ok: "within limits", warn: "caution", high: "high", bad: "over the limit" };
 
 export function heatmap(host: HTMLElement, d: HeatData): void {
   clear(host);
@@ -32,6 +38,7 @@ export function heatmap(host: HTMLElement, d: HeatData): void {
   const cw = 72, ch = 40, left = 80, top = 10, bottom = 46;
   const fmt = d.format ?? ((v: number) => v.toPrecision(3));
   const fx = d.xFormat ?? String, fy = d.yFormat ?? String;
+  const banded = d.band !== undefined && flat.some((v) => d.band!(v) !== "");
   const W = left + cw * d.xs.length + 10, H = top + ch * d.ys.length + bottom;
   const root = svg("svg", { viewBox: `0 0 ${W} ${H}`, width: W, height: H, role: "img", class: "heatmap", "aria-label": `${d.column} over ${d.xLabel} and ${d.yLabel}` });
   d.ys.forEach((yv, iy) => {
@@ -41,8 +48,10 @@ export function heatmap(host: HTMLElement, d: HeatData): void {
       const v = d.values[iy][ix];
       const u = hi > lo && v !== null ? (v - lo) / (hi - lo) : 0.5;
       const x = left + cw * ix;
-      root.append(svg("rect", { x, y, width: cw - 2, height: ch - 2, fill: v === null || !Number.isFinite(v) ? "url(#hatch)" : ramp(u), "data-value": v === null ? "" : String(v) }));
-      root.append(svg("text", { x: x + cw / 2, y: y + ch / 2 + 4, "text-anchor": "middle", class: u > 0.6 ? "cell dark" : "cell" }, v === null || !Number.isFinite(v) ? "—" : fmt(Number(v))));
+      const b = banded && v !== null && Number.isFinite(v) ? d.band!(v) : "";
+      const fill = v === null || !Number.isFinite(v) ? "url(#hatch)" : banded ? BAND_FILL[b] ?? "#eee" : ramp(u);
+      root.append(svg("rect", { x, y, width: cw - 2, height: ch - 2, fill, "data-value": v === null ? "" : String(v), "data-band": b }));
+      root.append(svg("text", { x: x + cw / 2, y: y + ch / 2 + 4, "text-anchor": "middle", class: !banded && u > 0.6 ? "cell dark" : "cell" }, v === null || !Number.isFinite(v) ? "—" : fmt(Number(v))));
     });
   });
   d.xs.forEach((xv, ix) => root.append(svg("text", { x: left + cw * ix + cw / 2, y: top + ch * d.ys.length + 14, "text-anchor": "middle", class: "tick" }, fx(xv))));
@@ -51,5 +60,8 @@ export function heatmap(host: HTMLElement, d: HeatData): void {
   const defs = svg("defs", {}, svg("pattern", { id: "hatch", width: 6, height: 6, patternUnits: "userSpaceOnUse", patternTransform: "rotate(45)" },
     svg("rect", { width: 6, height: 6, fill: "#eee" }), svg("line", { x1: 0, y1: 0, x2: 0, y2: 6, stroke: "#bbb", "stroke-width": 2 })));
   root.prepend(defs);
-  host.append(root, h("p", { class: "muted small" }, flat.length ? `${d.column}: ${fmt(lo)} (dark) … ${fmt(hi)} (light)` : `${d.column}: no values yet`));
+  const legend = !flat.length ? `${d.column}: no values yet`
+    : banded ? `${d.column}, coloured as the table: ${[...new Set(flat.map((v) => d.band!(v)))].sort((a, b) => Object.keys(BAND_FILL).indexOf(a) - Object.keys(BAND_FILL).indexOf(b)).map((k) => `${BAND_WORD[k] ?? k}`).join(", ")}`
+    : `${d.column}: ${fmt(lo)} (dark) … ${fmt(hi)} (light)`;
+  host.append(root, h("p", { class: "muted small", id: "heatmap-legend" }, legend));
 }

@@ -6,6 +6,7 @@ import { api, documentedPaths, urls, type MeasuredComparison } from "../api/clie
 import type { JobView, Result } from "../api/types";
 import { JOINTS, balanceMargin, peakAbs } from "./lift";
 import { COLORS, clear, fmt, h } from "../dom";
+import { level, loadColumns } from "../columns";
 import { postureStrip, type PostureStrip } from "../charts/posture";
 import { destroyAll, setCursorTime, timeChart, type LineSpec, type RefLine } from "../charts/timeseries";
 import { fetchSceneDescription } from "../scene/describe";
@@ -18,37 +19,52 @@ function constant(n: number, v: number): number[] {
   return new Array<number>(n).fill(v);
 }
 
+/** The verdict on the task, read first: headline and reasons worst first (analysis.overall),
+ * each in its band's colour (ok, warn, high, bad: green, amber, orange, red). */
+export function overallVerdict(r: Result): HTMLElement | null {
+  const o = r.analysis?.overall;
+  if (!o) return null;
+  return h("section", { class: `overall ${o.level}`, id: "verdict-overall", "aria-labelledby": "verdict-headline", "data-level": o.level },
+    h("h3", { id: "verdict-headline" }, o.headline),
+    h("ol", { id: "verdict-reasons" }, ...o.reasons.map((x) => h("li", { class: x.level, "data-topic": x.topic, "data-level": x.level }, x.text))));
+}
+
 export function summaryPanel(r: Result): HTMLElement {
   const s = r.solver, tr = r.trajectory, an = r.analysis ?? {};
   const limits = r.model.joint_torque_limits_Nm ?? {};
-  const minMargin = an.balance?.min_margin_m ?? Math.min(...balanceMargin(r));
+  const tmaMargin = an.balance?.min_margin_m ?? Math.min(...balanceMargin(r));
+  const copMargin = an.balance?.min_cop_margin_m ?? undefined;
   const peakC = an.low_back?.peak_compression_N;
   const li = an.niosh?.LI ?? undefined; // null when the RWL is 0 (openapi.yaml, Niosh.LI)
   const objective = typeof r.task.objective === "string" ? r.task.objective : "weighted";
   const dl = (term: string, value: string | HTMLElement, id: string, cls = "") =>
     [h("dt", {}, term), h("dd", { id: `summary-${id}`, class: cls }, value)];
   const peaks = h("table", { class: "peaks", id: "summary-peaks" },
-    h("caption", {}, "Peak joint torque (|τ| max)"),
-    h("thead", {}, h("tr", {}, h("th", { scope: "col" }, "joint"), h("th", { scope: "col" }, "τ (N·m)"), h("th", { scope: "col" }, "at (s)"), h("th", { scope: "col" }, "of limit"))),
+    h("caption", {}, "Peak joint torque and the share of the joint's strength (torque limit) it uses"),
+    h("thead", {}, h("tr", {}, h("th", { scope: "col" }, "joint"), h("th", { scope: "col" }, "τ (N·m)"), h("th", { scope: "col" }, "at (s)"), h("th", { scope: "col" }, "of strength"))),
     h("tbody", {}, ...JOINTS.map((j) => {
       const p = peakAbs(tr.t, tr.joint_torques_Nm[j] ?? []);
       const lim = limits[j];
       const ratio = lim ? Math.abs(p.value) / Math.abs(p.value >= 0 ? lim[1] : lim[0]) : NaN;
       return h("tr", {}, h("th", { scope: "row" }, j), h("td", {}, fmt(p.value, 1)), h("td", {}, fmt(p.t, 2)),
-        h("td", { class: ratio > 0.9 ? "warn" : "" }, Number.isFinite(ratio) ? `${Math.round(ratio * 100)} %` : "—"));
+        h("td", { class: level("peak_torque_ratio", ratio) }, Number.isFinite(ratio) ? `${Math.round(ratio * 100)} %` : "—"));
     })));
-  return h("div", { class: "summary-inner" },
+  const solver = h("details", { id: "solver-details" },
+    h("summary", {}, `Solver details: ${s.success ? "converged" : `did not converge (${s.status ?? "failed"})`}`),
     h("dl", {},
-      ...dl("Success", s.success ? "yes" : `no (${s.status ?? "failed"})`, "success", s.success ? "ok" : "bad"),
+      ...dl("Converged", s.success ? "yes" : `no (${s.status ?? "failed"})`, "success", s.success ? "" : "bad"),
       ...dl("Objective", `${fmt(s.objective, 4)} (${objective})`, "objective"),
       ...dl("Solve time", `${fmt(s.solve_time_s, 2, "s")}${(s as { solver_reused?: boolean }).solver_reused ? " (cached solver)" : s.build_time_s !== undefined ? ` + build ${fmt(s.build_time_s, 2, "s")}` : ""}`, "solve-time"),
-      ...dl("Iterations", String(s.iterations ?? "—"), "iterations"),
-      ...dl("Min balance margin", fmt(minMargin * 100, 1, "cm"), "margin", minMargin < 0 ? "bad" : ""),
-      ...dl("NIOSH LI", li === undefined ? "—" : `${fmt(li, 2)}${li > 1 ? " (above 1: increased risk)" : ""}`, "li", li !== undefined && li > 1 ? "warn" : ""),
+      ...dl("Iterations", String(s.iterations ?? "—"), "iterations")));
+  return h("div", { class: "summary-inner" },
+    h("dl", {},
+      ...dl("NIOSH LI", li === undefined ? "—" : fmt(li, 2), "li", level("LI", li)),
       ...dl("Peak L5/S1 compression", peakC === undefined ? "—" : `${fmt(peakC, 0, "N")} (limits ${an.low_back?.action_limit_N ?? 3400} / ${an.low_back?.max_limit_N ?? 6400} N)`, "compression",
-        peakC !== undefined && peakC > (an.low_back?.action_limit_N ?? 3400) ? "warn" : ""),
+        level("peak_compression_N", peakC)),
+      ...dl("Balance: centre of pressure inside the feet, closest", copMargin === undefined ? "—" : fmt(copMargin * 100, 1, "cm"), "balance", level("min_cop_margin_m", copMargin)),
+      ...dl("Seed TMA: body without the box, to heel or toe", fmt(tmaMargin * 100, 1, "cm"), "margin", "muted"),
     ),
-    peaks);
+    peaks, solver);
 }
 
 export async function downloadLinks(id: string): Promise<HTMLElement> {
@@ -91,9 +107,10 @@ export function resultCharts(r: Result, hosts: { angles: HTMLElement; torques: H
     { value: limits[j][0], forKey: j, label: `${j}_min` }, { value: limits[j][1], forKey: j, label: `${j}_max` }] : []));
   timeChart(hosts.torques, { key: "torques", title: "Joint torques, dashed: limits (seed Fig. 7)", yLabel: "torque (N·m)", t: tr.t, lines: torqueLines, refLines, onCursorTime: onCursor });
   timeChart(hosts.tma, {
-    key: "tma", title: "Total moment arm between heel and toe (seed Fig. 9)", yLabel: "x (m)", t: tr.t, digits: 3, onCursorTime: onCursor,
+    key: "tma", title: "Balance: centre of pressure of body and box between heel and toe; seed TMA: body without the box (seed Fig. 9)", yLabel: "x (m)", t: tr.t, digits: 3, onCursorTime: onCursor,
     lines: [
-      { key: "tma", label: "TMA", values: tr.tma, color: COLORS[0], width: 2 },
+      ...(r.analysis?.balance?.cop_x_m?.length === n ? [{ key: "cop", label: "centre of pressure (balance)", values: r.analysis.balance.cop_x_m as number[], color: COLORS[2], width: 2 }] : []),
+      { key: "tma", label: "seed TMA: body without the box", values: tr.tma, color: COLORS[0], width: 1.5 },
       { key: "heel", label: "heel", values: constant(n, r.model.heel_x), color: COLORS[6], dash: [6, 4], width: 1 },
       { key: "toe", label: "toe", values: constant(n, r.model.toe_x), color: COLORS[6], dash: [6, 4], width: 1 },
       ...(measured?.cop_vs_tma ? [{ key: "measured_cop", label: "measured COP", values: onResultTime(r, measured.cop_vs_tma.measured_cop_x_m), color: COLORS[1], dash: [3, 3], width: 1.5 }] : []),
@@ -107,6 +124,7 @@ export function resultCharts(r: Result, hosts: { angles: HTMLElement; torques: H
       key: "compression", title: `L5/S1 compression, dashed: ${lb.action_limit_N ?? 3400} / ${lb.max_limit_N ?? 6400} N limits`, yLabel: "compression (N)", t: tr.t, digits: 0, onCursorTime: onCursor, lines,
       refLines: [{ value: lb.action_limit_N ?? 3400, label: "action_limit_N", color: "#8a5a00" }, { value: lb.max_limit_N ?? 6400, label: "max_limit_N", color: "#b3261e" }],
     });
+    if (lb.dynamic_vs_static_note) hosts.compression.after(h("p", { class: "small muted", id: "compression-note" }, lb.dynamic_vs_static_note));
   } else {
     hosts.compression.append(h("p", { class: "muted pad" }, "No low-back analysis in this result."));
   }
@@ -132,6 +150,7 @@ export function renderResult(main: HTMLElement, id: string, measurementId?: stri
   const title = h("h2", { id: "result-title" }, "Result");
   const status = h("p", { class: "muted", id: "result-status", "aria-live": "polite" }, "Loading the result…");
   const summary = h("div", { class: "summary card", id: "summary" });
+  const verdictHost = h("div", { class: "overall-host", id: "overall-host" });
   const scene = h("div", { class: "scene card", id: "scene-host" });
   const downloads = h("div", { class: "downloads-host" });
   const hosts = {
@@ -145,11 +164,12 @@ export function renderResult(main: HTMLElement, id: string, measurementId?: stri
   const measuredHost = h("div", { id: "measured-host" });
   main.append(h("section", { class: "result", "aria-labelledby": "result-title", "data-job": id },
     h("div", { class: "result-head" }, title, downloads), status,
+    verdictHost,
     h("div", { class: "result-top" }, summary, scene),
     measuredHost,
     hosts.angles, hosts.torques, hosts.tma, hosts.compression,
     h("h3", {}, "Postures over the lift (seed Fig. 6)"), strip,
-    h("h3", {}, "Ergonomic verdicts"), verdicts));
+    h("h3", {}, "Every reading, worst first"), verdicts));
 
   void (async () => {
     let job: JobView, r: Result;
@@ -162,6 +182,9 @@ export function renderResult(main: HTMLElement, id: string, measurementId?: stri
     }
     title.textContent = `Result: ${String(r.task.name ?? id)}`;
     status.textContent = `${r.trajectory.t.length} samples over ${fmt(r.trajectory.t[r.trajectory.t.length - 1], 2, "s")} · job ${id}`;
+    await loadColumns(); // the bands that colour the summary are the tables' (GET /api/v1/columns)
+    const verdict = overallVerdict(r);
+    if (verdict) verdictHost.append(verdict);
     summary.append(summaryPanel(r));
     downloads.append(await downloadLinks(id));
     let posture: PostureStrip | null = null;

@@ -124,7 +124,8 @@ export function renderSweep(main: HTMLElement, id: string): void {
       return typeof v === "number" ? v : typeof v === "boolean" ? Number(v) : null;
     }));
     heatmap(heat, { xLabel: heading(xSel.value), yLabel: heading(ySel.value), column: heading(col), xs, ys, values,
-      format: (v) => display(col, v), xFormat: (v) => display(xSel.value, v), yFormat: (v) => display(ySel.value, v) });
+      format: (v) => display(col, v), xFormat: (v) => display(xSel.value, v), yFormat: (v) => display(ySel.value, v),
+      band: (v) => level(col, v) });
     window.__liftsim.sweep = { id, rows, heat: { x: xSel.value, y: ySel.value, column: col, xs, ys, values } };
     clear(table);
     // headings: label (unit), the machine key in data-key and the tooltip; cells rounded and

@@ -66,17 +66,15 @@ def _table(page, selector: str) -> dict:
     return page.evaluate("""sel => { const t = document.querySelector(sel);
         return { heads: [...t.querySelectorAll('thead th')].map(th => [th.dataset.key, th.textContent]),
                  rows: [...t.querySelectorAll('tbody tr')].map(tr => [...tr.querySelectorAll('td')].map(td =>
-                     [td.dataset.key, td.textContent, [...td.classList].filter(c => ['ok', 'warn', 'bad'].includes(c))]))}; }""",
+                     [td.dataset.key, td.textContent, [...td.classList].filter(c => ['ok', 'warn', 'high', 'bad'].includes(c))]))}; }""",
                          selector)
 
 
 def _check(table: dict, rows: list[dict]) -> None:
-    for key, text in table["heads"]:
-        assert text == heading(key), key
     for tr, row in zip(table["rows"], rows, strict=True):
         for key, text, classes in tr:
-            if key in ("job_id", "status", "label"):
-                continue
+            if key in ("job_id", "status", "label") or key in row.get("point", {}):
+                continue  # the axes are in workplace terms (tested below)
             value = row["point"][key] if key in row.get("point", {}) else row.get(key)
             assert text == display(key, value), (key, value, text)
             assert classes == ([level(key, value)] if level(key, value) else []), (key, value, classes)
@@ -91,17 +89,24 @@ def test_sweep_table_and_heat_map_show_labels_units_and_verdict_colours(svc, pag
     table = _table(page, "#sweep-table")
     heads = dict(table["heads"])
     assert heads["peak_compression_N"] == "Peak L5/S1 compression (N)"
-    assert heads["min_margin_m"] == "Minimum TMA margin (body only) (cm)"
-    assert heads["peak_torque_ratio"] == "Peak joint torque (% of limit)"
-    assert heads["end.y"] == "End wrist y, above the ankle (cm)" and heads["LI"] == "NIOSH lifting index"
+    assert heads["min_margin_m"] == "Seed TMA: body without the box, to heel or toe (cm)"
+    assert heads["peak_torque_ratio"] == "Strength used, worst joint (% of its limit)"
+    # the axes in workplace terms: End V above the floor (the seed body's ankle is 6.63 cm up)
+    assert heads["end.y"] == "End V (cm above the floor)" and heads["box.mass"] == "Box mass (kg)"
+    assert heads["LI"] == "NIOSH lifting index"
+    for key, _ in table["heads"]:
+        if key not in ("box.mass", "end.y"):
+            assert dict(table["heads"])[key] == heading(key), key
     _check(table, body["rows"])
     cells = {(r[0][1], r[1][1]): {k: (t, c) for k, t, c in r} for r in table["rows"]}
     # one row per band: LI 1 and 3, compression 3400 and 6400 N (6400 itself is still "warn")
-    assert cells[("5.0", "100.0")]["LI"] == ("0.83", ["ok"])
-    assert cells[("5.0", "137.0")]["peak_compression_N"] == ("4010", ["warn"])
-    assert cells[("15.0", "100.0")]["LI"] == ("3.00", ["bad"]) and cells[("15.0", "100.0")]["peak_compression_N"] == ("6400", ["warn"])
-    assert cells[("15.0", "137.0")]["peak_compression_N"] == ("7350", ["bad"])
-    assert cells[("15.0", "137.0")]["min_margin_m"] == ("-1.2", ["bad"]) and cells[("15.0", "137.0")]["peak_torque_ratio"] == ("103", ["bad"])
+    assert set(cells) == {("5.0", "106.6"), ("5.0", "143.6"), ("15.0", "106.6"), ("15.0", "143.6")}
+    assert cells[("5.0", "106.6")]["LI"] == ("0.83", ["ok"])
+    assert cells[("5.0", "143.6")]["peak_compression_N"] == ("4010", ["warn"])
+    assert cells[("15.0", "106.6")]["LI"] == ("3.00", ["bad"]) and cells[("15.0", "106.6")]["peak_compression_N"] == ("6400", ["warn"])
+    assert cells[("15.0", "143.6")]["peak_compression_N"] == ("7350", ["bad"])
+    # the seed TMA is not a balance verdict: no colour; a joint over its limit is red
+    assert cells[("15.0", "143.6")]["min_margin_m"] == ("-1.2", []) and cells[("15.0", "143.6")]["peak_torque_ratio"] == ("103", ["bad"])
     # the colours are visible: a bad cell's background differs from an ok one's
     bg = page.evaluate("""() => { const td = k => [...document.querySelectorAll(`#sweep-table td[data-key="LI"]`)];
         return td().map(e => getComputedStyle(e).backgroundColor); }""")
@@ -111,8 +116,11 @@ def test_sweep_table_and_heat_map_show_labels_units_and_verdict_colours(svc, pag
     assert ["peak_compression_N", "Peak L5/S1 compression (N)"] in options
     page.select_option("#sweep-column", "peak_compression_N")
     texts = page.evaluate("[...document.querySelectorAll('#sweep-heatmap text')].map(t => t.textContent)")
-    assert "Box mass (kg)" in texts and "End wrist y, above the ankle (cm)" in texts
-    assert {"2990", "4010", "6400", "7350", "137.0"} <= set(texts)
+    assert "Box mass (kg)" in texts and "End V (cm above the floor)" in texts
+    assert {"2990", "4010", "6400", "7350", "143.6"} <= set(texts)
+    # the heat map's colours are the table's bands
+    bands = page.evaluate("[...document.querySelectorAll('#sweep-heatmap rect[data-value]')].filter(r => r.dataset.value !== '').map(r => [Number(r.dataset.value), r.dataset.band])")
+    assert sorted(bands) == sorted([v, level("peak_compression_N", v)] for v in (2987.4, 4012.6, 6400.0, 7345.5))
     assert page.evaluate("window.__liftsim.sweep.heat.column") == "peak_compression_N"
     assert page.errors == []
 

@@ -295,7 +295,8 @@ def test_sweep_3x3_and_compare_through_the_ui(svc, page):
     page.select_option("#sweep-axis-0", "box.mass")
     page.fill("#sweep-values-0", "5, 10, 15")
     page.select_option("#sweep-axis-1", "end.y")
-    page.fill("#sweep-values-1", "1.0, 1.2, 1.37")
+    # End V in cm above the floor: the seed body's ankle is 6.63 cm up, so y = 1.0, 1.2, 1.37 m
+    page.fill("#sweep-values-1", "106.63, 126.63, 143.63")
     page.click("#sweep-submit")
     page.wait_for_function("document.body.dataset.sweepReady", timeout=400_000)
     sweep_id = page.evaluate("document.body.dataset.sweepReady")

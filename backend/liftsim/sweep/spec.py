@@ -26,6 +26,7 @@ from liftsim.problem.errors import TaskUnreachable
 from liftsim.problem.reach import check_reach as _check_reach
 from liftsim.problem.task import Task, parse_task
 from liftsim.problem.validation import validation_errors
+from liftsim.sweep.naming import point_name
 
 DEFAULT_MAX_POINTS = 200
 
@@ -164,7 +165,9 @@ def expand(spec: Any, max_points: int = DEFAULT_MAX_POINTS, check_reach: bool = 
                 culprit = next((p for p in paths if p.split(".")[0] == fld), None)
                 errors.append({"field": f"grid.{culprit}" if culprit else fld, "message": f"at point {point}: {msg}"})
                 continue
-        points.append(SweepPoint(index=i, point=point, task=parsed.model_dump(mode="json"), grid_index=idx))
+        normalised = parsed.model_dump(mode="json")
+        normalised["name"] = point_name(str(normalised.get("name") or "lift"), point, normalised)
+        points.append(SweepPoint(index=i, point=point, task=normalised, grid_index=idx))
     if errors:
         raise SweepError(errors[:20])
     return points

@@ -5,16 +5,42 @@ import { TERMINAL } from "../api/types";
 import { clear, h } from "../dom";
 import { heatmap } from "../charts/heatmap";
 import { display, heading, level, loadColumns } from "../columns";
+import { ankleHeightM } from "./workplace";
 
 type Row = { point: Record<string, number>; job_id?: string; status?: string; [k: string]: unknown };
 // GET /sweeps/{id}: {id, status: running|finished, progress: fraction done, counts, n_points,
 // axes: [{path, values}], rows: [{point, job_id, status, LI, ...}]} (routes_analysis.py).
 type Sweep = { id: string; status?: "running" | "finished"; progress?: number; n_points?: number; axes?: { path: string; values: number[] }[];
+  base_task?: Record<string, unknown>;
   columns?: string[]; rows?: Row[] };
 
 export const SWEEPABLE = ["box.mass", "box.depth", "box.height", "start.x", "start.y", "end.x", "end.y", "duration",
   "ergonomics.frequency_per_min", "ergonomics.work_duration_h", "ergonomics.asymmetry_deg"];
 const NOT_COLUMNS = new Set(["index", "point", "job_id", "status", "error"]);
+
+/** A sweep axis in workplace terms: its label and unit, and the conversion between what the user
+ * types (NIOSH H and V in cm above the floor, box sizes in cm) and the task's model-frame value
+ * (metres from the ankle joint; workplace.ts has the formulas). */
+interface Axis { label: string; unit: string; toTask(v: number, subject: unknown): number; fromTask(v: number, subject: unknown): number }
+const same = { toTask: (v: number) => v, fromTask: (v: number) => v };
+const cm = { toTask: (v: number) => v / 100, fromTask: (v: number) => v * 100 };
+const V = { toTask: (v: number, s: unknown) => v / 100 - ankleHeightM(s), fromTask: (v: number, s: unknown) => 100 * (v + ankleHeightM(s)) };
+export const AXES: Record<string, Axis> = {
+  "box.mass": { label: "Box mass", unit: "kg", ...same },
+  "box.depth": { label: "Box depth", unit: "cm", ...cm },
+  "box.height": { label: "Box height", unit: "cm", ...cm },
+  "start.x": { label: "Start H", unit: "cm from the ankles", ...cm },
+  "start.y": { label: "Start V", unit: "cm above the floor", ...V },
+  "end.x": { label: "End H", unit: "cm from the ankles", ...cm },
+  "end.y": { label: "End V", unit: "cm above the floor", ...V },
+  duration: { label: "Lift duration", unit: "s", ...same },
+  "ergonomics.frequency_per_min": { label: "Lift frequency", unit: "lifts/min", ...same },
+  "ergonomics.work_duration_h": { label: "Work duration", unit: "h", ...same },
+  "ergonomics.asymmetry_deg": { label: "Asymmetry", unit: "°", ...same },
+};
+const axisHeading = (path: string) => (AXES[path] ? `${AXES[path].label} (${AXES[path].unit})` : heading(path));
+/** An axis value as the user reads it (rounded to 0.1 in its unit). */
+const axisValue = (path: string, v: number, subject: unknown) => (AXES[path] ? (Math.round(AXES[path].fromTask(v, subject) * 10) / 10).toFixed(1) : display(path, v));
 
 /** Every numeric (or yes/no) column of the sweep table, the sweep's own `columns` first. */
 function columnsOf(rows: Row[], headline: string[]): string[] {
@@ -39,16 +65,16 @@ export function renderSweepForm(main: HTMLElement, baseTask: () => Record<string
   clear(main);
   const err = h("div", { class: "form-error", id: "sweep-error", role: "alert" });
   const axis = (k: number, path: string, values: string) => {
-    const sel = h("select", { id: `sweep-axis-${k}`, "aria-label": `axis ${k + 1} field` }, ...SWEEPABLE.map((p) => h("option", { value: p }, p)));
+    const sel = h("select", { id: `sweep-axis-${k}`, "aria-label": `axis ${k + 1} field` }, ...SWEEPABLE.map((p) => h("option", { value: p }, axisHeading(p))));
     sel.value = path;
     return h("div", { class: "row" },
       h("div", { class: "field" }, h("label", { for: `sweep-axis-${k}` }, `Axis ${k + 1}`), sel),
-      h("div", { class: "field grow" }, h("label", { for: `sweep-values-${k}` }, "Values (comma-separated, task units)"),
+      h("div", { class: "field grow" }, h("label", { for: `sweep-values-${k}` }, "Values (comma-separated, in the axis's unit)"),
         h("input", { id: `sweep-values-${k}`, type: "text", value: values, inputmode: "decimal" })));
   };
   const form = h("form", { id: "sweep-form", "aria-labelledby": "sweep-title" },
     h("p", {}, "The base task is the task in the form on the left; each grid point replaces the chosen fields."),
-    axis(0, "box.mass", "5, 10, 15"), axis(1, "end.y", "1.0, 1.2, 1.37"),
+    axis(0, "box.mass", "5, 10, 15"), axis(1, "end.y", "100, 120, 140"),
     err, h("div", { class: "actions" }, h("button", { type: "submit", class: "primary", id: "sweep-submit" }, "Run sweep")));
   form.addEventListener("submit", async (ev) => {
     ev.preventDefault();
@@ -61,7 +87,9 @@ export function renderSweepForm(main: HTMLElement, baseTask: () => Record<string
         err.textContent = `Axis ${k + 1}: give numbers separated by commas`;
         return;
       }
-      grid[path] = vals;
+      const subject = (baseTask() as { subject?: unknown }).subject ?? "seed";
+      // typed in workplace units; the task's field in the model frame, to the micrometre
+      grid[path] = vals.map((v) => Math.round((AXES[path]?.toTask(v, subject) ?? v) * 1e6) / 1e6);
     }
     if (Object.keys(grid).length < 2) {
       err.textContent = "Choose two different fields";
@@ -104,7 +132,7 @@ export function renderSweep(main: HTMLElement, id: string): void {
     if (xSel.options.length !== names.length) {
       for (const sel of [xSel, ySel]) {
         clear(sel);
-        names.forEach((n) => sel.append(h("option", { value: n }, heading(n))));
+        names.forEach((n) => sel.append(h("option", { value: n }, axisHeading(n))));
       }
       xSel.value = names[0] ?? "";
       ySel.value = names[1] ?? names[0] ?? "";
@@ -123,8 +151,9 @@ export function renderSweep(main: HTMLElement, id: string): void {
       const v = r?.[col];
       return typeof v === "number" ? v : typeof v === "boolean" ? Number(v) : null;
     }));
-    heatmap(heat, { xLabel: heading(xSel.value), yLabel: heading(ySel.value), column: heading(col), xs, ys, values,
-      format: (v) => display(col, v), xFormat: (v) => display(xSel.value, v), yFormat: (v) => display(ySel.value, v),
+    const subject = latest.base_task?.subject ?? "seed";
+    heatmap(heat, { xLabel: axisHeading(xSel.value), yLabel: axisHeading(ySel.value), column: heading(col), xs, ys, values,
+      format: (v) => display(col, v), xFormat: (v) => axisValue(xSel.value, v, subject), yFormat: (v) => axisValue(ySel.value, v, subject),
       band: (v) => level(col, v) });
     window.__liftsim.sweep = { id, rows, heat: { x: xSel.value, y: ySel.value, column: col, xs, ys, values } };
     clear(table);
@@ -132,9 +161,9 @@ export function renderSweep(main: HTMLElement, id: string): void {
     // verdict cells coloured by their limits (GET /columns)
     const cols = [...names, "status", ...COLUMNS, "job_id"];
     table.append(h("table", { class: "data", id: "sweep-table" },
-      h("thead", {}, h("tr", {}, ...cols.map((c) => h("th", { scope: "col", "data-key": c, title: c }, heading(c))))),
+      h("thead", {}, h("tr", {}, ...cols.map((c) => h("th", { scope: "col", "data-key": c }, names.includes(c) ? axisHeading(c) : heading(c))))),
       h("tbody", {}, ...rows.map((r) => h("tr", {},
-        ...names.map((n) => h("td", { class: "num", "data-key": n }, display(n, r.point[n]))),
+        ...names.map((n) => h("td", { class: "num", "data-key": n }, axisValue(n, Number(r.point[n]), subject))),
         h("td", { "data-key": "status" }, String(r.status ?? "")),
         ...COLUMNS.map((c) => h("td", { class: `num ${level(c, r[c])}`.trim(), "data-key": c }, display(c, r[c]))),
         h("td", { "data-key": "job_id" }, r.job_id ? h("a", { href: `#/jobs/${r.job_id}` }, "open") : "—"))))));

@@ -7,7 +7,7 @@ import type { JobView } from "./api/types";
 import { clear, h } from "./dom";
 import { destroyAll } from "./charts/timeseries";
 import { renderForm } from "./views/form";
-import { renderJobs } from "./views/jobs";
+import { progressText, renderJobs } from "./views/jobs";
 import { renderResult } from "./views/result";
 import { renderCompare } from "./views/compare";
 import { renderSweep, renderSweepForm } from "./views/sweep";
@@ -38,7 +38,7 @@ const jobs = renderJobs(document.getElementById("jobs-panel")!, {
 jobs.onUpdate((job) => {
   if (job.id !== followId) return;
   const waiting = document.getElementById("waiting-progress");
-  if (waiting) waiting.textContent = `${job.status}${job.progress ? ` · ${JSON.stringify(job.progress)}` : ""}`;
+  if (waiting) waiting.textContent = `${job.status}${job.progress ? ` · ${progressText(job)}` : ""}`;
   if (job.status === "succeeded") {
     followId = null;
     location.hash = `#/jobs/${job.id}`;
@@ -55,7 +55,7 @@ function showWaiting(job: JobView): void {
   main.append(h("section", { id: "waiting", class: "card", "aria-live": "polite" },
     h("h2", {}, "Solving…"),
     h("p", {}, `Job ${job.id} is ${job.status}. Live progress:`),
-    h("p", { id: "waiting-progress", class: "mono" }, job.status)));
+    h("p", { id: "waiting-progress" }, job.status)));
 }
 
 function home(): void {
@@ -63,13 +63,14 @@ function home(): void {
   clear(main);
   main.append(h("section", { class: "card intro" },
     h("h2", {}, "Predict a lift"),
-    h("p", {}, "Edit the task on the left (it starts as the seed paper's lift) and press Solve. Progress shows in the jobs list; the result opens here with joint angles, torques, the balance (TMA) chart, postures and a 3D playback."),
+    h("p", {}, "Edit the task on the left (it starts as the seed paper's lift) and press Solve. Progress shows in the jobs list; the result opens here with joint angles, torques, the balance chart, postures and a 3D playback."),
     h("p", {}, h("a", { href: "#/sweep" }, "Run a parameter sweep"), " · select jobs in the list to compare them.")));
 }
 
 function route(): void {
   const parts = location.hash.replace(/^#\/?/, "").split("/").filter(Boolean);
-  if (parts[0] === "jobs" && parts[1]) renderResult(main, parts[1], parts[2] === "measured" ? parts[3] : undefined);
+  // a result fills the form with its own task, so the next edit starts from what is shown
+  if (parts[0] === "jobs" && parts[1]) renderResult(main, parts[1], parts[2] === "measured" ? parts[3] : undefined, (task, name) => form.load(task, name));
   else if (parts[0] === "measurements") { destroyAll(); renderMeasurements(main); }
   else if (parts[0] === "compare") renderCompare(main, (parts[1] ?? "").split(",").filter(Boolean));
   else if (parts[0] === "sweep" && parts[1]) renderSweep(main, parts[1]);

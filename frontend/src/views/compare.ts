@@ -66,6 +66,22 @@ function fromCompare(series: CompareSeries, support?: { heel_x: number; toe_x: n
   };
 }
 
+/** The joint whose angle differs most between the runs: the largest spread (max − min over the
+ * runs) at any normalised time, in degrees. */
+export function mostDifferent(series: CompareSeries): string {
+  let best: string = JOINTS[0], bestSpread = -1;
+  for (const j of JOINTS) {
+    const runs = series.joint_angles_deg[j];
+    if (!runs?.length) continue;
+    for (let i = 0; i < runs[0].length; i++) {
+      const col = runs.map((r) => r[i]);
+      const spread = Math.max(...col) - Math.min(...col);
+      if (spread > bestSpread) [best, bestSpread] = [j, spread];
+    }
+  }
+  return best;
+}
+
 export function renderCompare(main: HTMLElement, ids: string[]): void {
   destroyAll();
   clear(main);
@@ -94,12 +110,15 @@ export function renderCompare(main: HTMLElement, ids: string[]): void {
   void (async () => {
     await loadColumns();
     let rows: Record<string, unknown>[];
-    const names = ids.map((id, k) => `#${k + 1} (${id.slice(0, 6)})`);
+    let names = ids.map((id, k) => `#${k + 1} (${id.slice(0, 6)})`);
     try {
       const body = (await api.compare(ids)) as { rows?: Record<string, unknown>[]; series?: CompareSeries; base_of_support?: { heel_x: number; toe_x: number }[] };
       if (!body.series) throw new Error("no series in the compare response");
       overlay = fromCompare(body.series, body.base_of_support);
       rows = body.rows ?? [];
+      // legends carry the task names (#k keeps two runs of one task apart)
+      names = ids.map((id, k) => `${String(rows[k]?.name ?? id.slice(0, 6))} (#${k + 1})`);
+      jointSel.value = mostDifferent(body.series);
       status.textContent = "Curves resampled on normalised time t/T (GET /compare).";
     } catch (e) {
       status.textContent = `Could not compare the results: ${(e as Error).message}`;
@@ -127,7 +146,7 @@ export function renderCompare(main: HTMLElement, ids: string[]): void {
       };
       mk("angle", `${j} angle`, "angle (°)");
       mk("torque", `${j} torque`, "torque (N·m)");
-      mk("tma", "TMA (total moment arm), dashed: heel and toe", "x (m)", 3);
+      mk("tma", "Seed TMA: body without the box (not balance), dashed: heel and toe", "x (m)", 3);
     };
     jointSel.addEventListener("change", draw);
     draw();

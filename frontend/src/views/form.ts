@@ -14,7 +14,8 @@ import { drawSchematic } from "./schematic";
 type Task = Record<string, any>;
 
 export interface FormController {
-  load(task: Task): void;
+  /** Fill the form with `task`; `from` names the result it comes from (shown above the form). */
+  load(task: Task, from?: string): void;
   task(): Task;
   showErrors(errors: FieldError[], detail?: string): void;
 }
@@ -64,6 +65,8 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
   let base: Task = {};
   const schematic = h("div", { class: "schematic", id: "schematic", role: "img", "aria-label": "Schematic of the task to scale: box at start and end on its surface, NIOSH H and V marked, body outline, floor and feet" });
   const formError = h("div", { class: "form-error", id: "form-error", role: "alert" });
+  const holds = h("p", { class: "small form-holds", id: "form-holds", "aria-live": "polite" });
+  let holdsFrom: string | undefined;
   const submit = h("button", { type: "submit", id: "submit-task", class: "primary", "aria-describedby": "submit-blocked" }, "Solve");
   const blocked = h("span", { class: "error", id: "submit-blocked", "aria-live": "polite" });
   const subjectKind = h("div", { class: "field radios", role: "radiogroup", "aria-label": "Subject" },
@@ -106,9 +109,9 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     group("timing", "Timing", numInput(DURATION_FIELD)),
     group("subject", "Subject", subjectKind, scaledBox, percentile.el),
     group("objective", "Objective and transcription",
-      select("objective", "Objective", [["ankle_torque", "Ankle torque² (seed eq. 14)"], ["dynamic_effort", "Dynamic effort (Σ τ²)"], ["tma_constraint", "TMA constraint (heel–toe)"], ["calibrated", "Calibrated to measured lifts"], ["stored", "Weights of the stored task"]]),
-      select("technique", "Technique at lift-off", [["free", "Free (the objective decides)"], ["squat", "Squat (Stoop-Squat-Index ≤ 30)"], ["stoop", "Stoop (Stoop-Squat-Index ≥ 90)"]]),
-      select("transcription.kind", "Transcription", [["paper", "Paper: 5 control points, 10 sequences"], ["collocation", "Direct collocation"]]),
+      select("objective", "Objective", [["ankle_torque", "Least ankle torque (the seed paper's objective)"], ["dynamic_effort", "Least torque at all joints"], ["tma_constraint", "Least ankle torque, body's centre of mass kept over the feet"], ["calibrated", "Calibrated to measured lifts"], ["stored", "Weights of the stored task"]]),
+      select("technique", "Technique at lift-off", [["free", "Free (the objective decides)"], ["squat", "Squat: knees bent, back straight"], ["stoop", "Stoop: knees straight, back bent"]]),
+      select("transcription.kind", "Solution method", [["paper", "The seed paper's: 5 control points per joint, 10 time steps"], ["collocation", "Direct collocation (a finer time grid)"]]),
       nNodes, limitChecks),
     group("ergonomics", "NIOSH task inputs", ...ERGONOMICS_FIELDS.map(numInput),
       select("ergonomics.coupling", "Coupling", [["good", "Good"], ["fair", "Fair"], ["poor", "Poor"]])),
@@ -116,7 +119,7 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     h("div", { class: "actions" }, submit, blocked,
       h("button", { type: "button", id: "reset-task", onclick: () => void resetToExample() }, "Reset to seed task")),
   );
-  panel.append(h("h2", { id: "form-title" }, "Task"), form);
+  panel.append(h("h2", { id: "form-title" }, "Task"), holds, form);
 
   const byPath = (path: string) => form.querySelector<HTMLInputElement | HTMLSelectElement>(`[data-path="${path}"]`)!;
   const objectiveStored = form.querySelector<HTMLOptionElement>('#field-objective option[value="stored"]')!;
@@ -156,8 +159,10 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     return t;
   }
 
-  function load(t: Task): void {
+  function load(t: Task, from?: string): void {
     base = structuredClone(t);
+    holdsFrom = from;
+    holds.textContent = from ? `The form holds the task of the result ${from}.` : "The form holds the seed task.";
     clearErrors();
     byPath("name").value = String(t.name ?? "lift");
     const subject = t.subject ?? DEFAULT_SCALED;
@@ -207,6 +212,11 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     return b.length > 0;
   }
 
+  function markEdited(): void {
+    holds.textContent = holdsFrom ? `The form holds an edited copy of the task of the result ${holdsFrom}, not that result's task.`
+      : "The form holds an edited copy of the seed task.";
+  }
+
   function clearErrors(): void {
     form.querySelectorAll(".error").forEach((e) => (e.textContent = ""));
     form.querySelectorAll("[aria-invalid]").forEach((e) => e.removeAttribute("aria-invalid"));
@@ -254,9 +264,11 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     drawSchematic(schematic, task());
   }
 
-  async function resetToExample(): Promise<void> {
+  async function resetToExample(initial = false): Promise<void> {
     try {
-      load((await api.exampleTask()) as Task);
+      const example = (await api.exampleTask()) as Task;
+      if (initial && holdsFrom) return; // a result opened first has filled the form already
+      load(example);
     } catch (e) {
       formError.textContent = `Could not load the example task: ${(e as Error).message}`;
     }
@@ -279,6 +291,7 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
       else el.removeAttribute("aria-invalid");
     }
     updateBlocked();
+    markEdited();
     redraw();
   });
   form.addEventListener("change", (ev) => {
@@ -309,7 +322,7 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
   });
 
   syncVisibility();
-  void resetToExample();
+  void resetToExample(true);
   window.__liftsim.formTask = () => task(); // the JSON task the form would submit (tests)
   return { load, task, showErrors };
 }

@@ -19,7 +19,8 @@ export function progressText(job: JobView): string {
   const p = job.progress as Record<string, number> | number | null | undefined;
   if (typeof p === "number") return `${Math.round(p * 100)} %`;
   if (p && typeof p === "object" && p.iteration !== undefined) {
-    return `iter ${p.iteration}${p.objective !== undefined && p.objective !== null ? `, obj ${fmt(p.objective, 3)}` : ""}${p.inf_pr !== undefined && p.inf_pr !== null ? `, inf ${p.inf_pr.toExponential(1)}` : ""}`;
+    // in words: the optimiser's step, the effort it minimises, how far the constraints are still off
+    return `solver step ${p.iteration}${p.objective !== undefined && p.objective !== null ? ` · effort ${fmt(p.objective, 3)}` : ""}${p.inf_pr !== undefined && p.inf_pr !== null ? ` · constraints off by ${p.inf_pr.toExponential(1)}` : ""}`;
   }
   return "";
 }

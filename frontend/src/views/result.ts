@@ -142,7 +142,7 @@ export function errorTable(c: MeasuredComparison): HTMLElement {
     h("tbody", {}, ...rows("joint", c.joint_angles), ...rows("segment", c.segment_angles)));
 }
 
-export function renderResult(main: HTMLElement, id: string, measurementId?: string): void {
+export function renderResult(main: HTMLElement, id: string, measurementId?: string, onTask?: (task: Record<string, unknown>, name: string) => void): void {
   destroyAll();
   activeScene?.bridge.dispose();
   activeScene = null;
@@ -181,6 +181,7 @@ export function renderResult(main: HTMLElement, id: string, measurementId?: stri
       return;
     }
     title.textContent = `Result: ${String(r.task.name ?? id)}`;
+    onTask?.(r.task as Record<string, unknown>, `${String(r.task.name ?? "lift")} (job ${id.slice(0, 8)})`);
     status.textContent = `${r.trajectory.t.length} samples over ${fmt(r.trajectory.t[r.trajectory.t.length - 1], 2, "s")} · job ${id}`;
     await loadColumns(); // the bands that colour the summary are the tables' (GET /api/v1/columns)
     const verdict = overallVerdict(r);

@@ -33,6 +33,11 @@ def test_upload_solve_and_overlay_a_measured_lift(svc, page):  # noqa: F811
     with httpx.Client(base_url=svc.base_url) as c:
         result = c.get(f"/api/v1/jobs/{job_id}/result").raise_for_status().json()
         cmp_ = c.get(f"/api/v1/measurements/{mid}/compare", params={"job_id": job_id}).raise_for_status().json()
+    # two LIs for one lift, explained by where each one's hands are
+    p_n, m_n = result["analysis"]["niosh"], cmp_["measured_analysis"]["niosh"]
+    note = page.inner_text("#measured-li-note")
+    assert f"prediction's {p_n['LI']:.2f}" in note and f"recording's {m_n['LI']:.2f}" in note
+    assert f"H {p_n['origin']['H_cm']:.1f} cm" in note and f"H {m_n['origin']['H_cm']:.1f} cm" in note
     t = np.asarray(result["trajectory"]["t"])
     s = (t - t[0]) / (t[-1] - t[0])
     grid = np.linspace(0, 1, cmp_["n_samples"])

@@ -142,6 +142,21 @@ export function errorTable(c: MeasuredComparison): HTMLElement {
     h("tbody", {}, ...rows("joint", c.joint_angles), ...rows("segment", c.segment_angles)));
 }
 
+/** Why one lift has two NIOSH LIs: the prediction's and the recording's are read from each one's
+ * own hand positions at the start and the end (analysis/niosh.py), which differ. */
+export function liNote(r: Result, m: MeasuredComparison): HTMLElement | null {
+  const p = r.analysis?.niosh, q = (m.measured_analysis as { niosh?: NonNullable<Result["analysis"]>["niosh"] } | undefined)?.niosh;
+  if (!p || !q || p.LI == null || q.LI == null) return null;
+  const at = (n: typeof p, e: "origin" | "destination") => `H ${fmt(n[e].H_cm, 1)} cm, V ${fmt(n[e].V_cm, 1)} cm`;
+  const dH = Math.abs(p.origin.H_cm - q.origin.H_cm), dHe = Math.abs(p.destination.H_cm - q.destination.H_cm);
+  const which = dH >= dHe ? "origin" : "destination";
+  return h("p", { id: "measured-li-note" },
+    `Two NIOSH lifting indices for one lift: the prediction's ${fmt(p.LI, 2)} and the recording's ${fmt(q.LI, 2)}. `
+    + "Each is read from its own hands: "
+    + `at the ${which === "origin" ? "start" : "end"} the predicted hands are at ${at(p, which)}, the recorded ones at ${at(q, which)}`
+    + ` (start: predicted ${at(p, "origin")}, recorded ${at(q, "origin")}; end: predicted ${at(p, "destination")}, recorded ${at(q, "destination")}).`);
+}
+
 export function renderResult(main: HTMLElement, id: string, measurementId?: string, onTask?: (task: Record<string, unknown>, name: string) => void): void {
   destroyAll();
   activeScene?.bridge.dispose();
@@ -204,6 +219,7 @@ export function renderResult(main: HTMLElement, id: string, measurementId?: stri
         measuredHost.append(h("section", { class: "card", "aria-labelledby": "measured-title" },
           h("h3", { id: "measured-title" }, "Against the measured lift (dashed lines, grey figures)"),
           h("div", { class: "table-host" }, errorTable(measured)),
+          liNote(r, measured),
           h("h4", {}, "The measured lift's own verdicts (inverse dynamics of the measured motion)"),
           h("ul", { class: "verdicts", id: "measured-verdicts" }, ...(measured.measured_analysis?.verdicts ?? []).map((v) => h("li", {}, v)))));
       } catch (e) {

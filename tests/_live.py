@@ -206,3 +206,19 @@ async def open_event_streams(base: str, key: str, job_ids: list[str], keepalive:
             for chunk in range(0, len(job_ids), 50):  # open in chunks: the server's backlog is finite
                 responses += await asyncio.gather(*(one(j) for j in job_ids[chunk:chunk + 50]))
             yield http, responses
+
+
+@contextlib.contextmanager
+def chromium_page(width: int = 1400, height: int = 1000):
+    """Debian's Chromium, one page at `width`×`height`; yields (page, the page errors seen)."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
+        try:
+            page = browser.new_page(viewport={"width": width, "height": height})
+            errors: list[str] = []
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            yield page, errors
+        finally:
+            browser.close()

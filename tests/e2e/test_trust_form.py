@@ -11,7 +11,7 @@ import json
 import httpx
 import pytest
 
-from _live import CHROMIUM_ARGS, live_service
+from _live import chromium_page, live_service
 from liftsim.problem.task import SEED_TASK, normalise_task
 from liftsim.problem.workplace import to_workplace
 
@@ -28,22 +28,13 @@ def svc():
 
 @pytest.fixture
 def page(svc):
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
-        try:
-            pg = browser.new_page(viewport={"width": 1400, "height": 1000})
-            errors: list[str] = []
-            pg.on("pageerror", lambda e: errors.append(str(e)))
-            pg.goto(svc.base_url + "/")
-            pg.wait_for_function(FORM_READY)
-            pg.posts = []
-            pg.on("request", lambda r: pg.posts.append(r.post_data_json) if r.method == "POST" and r.url.endswith("/api/v1/jobs") else None)
-            yield pg
-            assert not errors
-        finally:
-            browser.close()
+    with chromium_page() as (pg, errors):
+        pg.goto(svc.base_url + "/")
+        pg.wait_for_function(FORM_READY)
+        pg.posts = []
+        pg.on("request", lambda r: pg.posts.append(r.post_data_json) if r.method == "POST" and r.url.endswith("/api/v1/jobs") else None)
+        yield pg
+        assert not errors
 
 
 def _retype(page, selector: str, text: str, backspaces: int = 8) -> None:

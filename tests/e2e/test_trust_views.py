@@ -12,7 +12,7 @@ import httpx
 import numpy as np
 import pytest
 
-from _live import CHROMIUM_ARGS, live_service
+from _live import chromium_page, live_service
 from liftsim.problem.task import SEED_TASK
 
 pytestmark = [pytest.mark.slow, pytest.mark.e2e]
@@ -39,18 +39,9 @@ def jobs(svc):
 
 @pytest.fixture
 def page(svc):
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
-        try:
-            pg = browser.new_page(viewport={"width": 1400, "height": 1000})
-            errors: list[str] = []
-            pg.on("pageerror", lambda e: errors.append(str(e)))
-            yield pg
-            assert not errors
-        finally:
-            browser.close()
+    with chromium_page() as (pg, errors):
+        yield pg
+        assert not errors
 
 
 def test_sweep_axes_in_workplace_terms(svc, page):

@@ -105,7 +105,7 @@ def test_seed_task_submitted_from_the_form_shows_its_result(svc, page):
     assert page.evaluate("location.hash") == f"#/jobs/{job_id}"
     seen = page.evaluate("({status: [...window.__seen.status], progress: window.__seen.progress})")
     assert "succeeded" in seen["status"]
-    assert any(re.match(r"iter \d+, obj ", p) for p in seen["progress"]), seen
+    assert any(re.match(r"solver step \d+ · effort ", p) for p in seen["progress"]), seen
 
     with httpx.Client(base_url=svc.base_url) as c:
         result = c.get(f"/api/v1/jobs/{job_id}/result").raise_for_status().json()
@@ -322,6 +322,7 @@ def test_sweep_3x3_and_compare_through_the_ui(svc, page):
     page.wait_for_function("document.body.dataset.compareReady", timeout=60_000)
     with httpx.Client(base_url=svc.base_url) as c:
         cmp = c.get("/api/v1/compare", params={"ids": ",".join(ids)}).raise_for_status().json()
+    page.select_option("#compare-joint", "ankle")  # the view opens on the joint that differs most
     plotted = page.evaluate("window.__liftsim.charts.compare_angle.series")
     assert plotted["t"] == cmp["series"]["s"]
     for k, jid in enumerate(ids):

@@ -78,7 +78,8 @@ export function drawSchematic(host: HTMLElement, task: Record<string, any>): voi
     svg("path", { d: `M${X(sx)},${Y(sz)} L${X(ex)},${Y(ez)}`, class: "path" }),
     dims(sx, sz, wp.start, "start", -1), dims(ex, ez, wp.end, "end", 1),
     line(xmax - 0.6, -0.07, xmax - 0.1, -0.07, "scale-bar"),
-    text(xmax - 0.35, -0.11, "label", "50 cm", { "text-anchor": "middle" }),
+    // the label beside the bar, not under it: below, its glyphs reached up into the bar
+    text(xmax - 0.63, -0.07, "label", "50 cm", { "text-anchor": "end", "dominant-baseline": "middle" }),
     text(xmin + 0.02, -0.1, "label", "H, V in cm (NIOSH)"),
   );
   clear(host);

@@ -113,10 +113,10 @@ def test_balance_is_the_centre_of_pressure_and_the_tma_is_not_a_red_failure(svc,
     assert bal["min_margin_m"] < 0 < bal["min_cop_margin_m"]  # the seed lift: TMA behind the heel, balanced
     _open(page, svc, job_id)
     summary = page.inner_text("#summary")
-    assert "Balance: centre of pressure inside the feet" in summary
+    assert "Balance (centre of pressure)" in summary
     assert page.inner_text("#summary-balance") == f"{bal['min_cop_margin_m'] * 100:.1f} cm"
     assert "bad" not in (page.get_attribute("#summary-margin", "class") or "")
-    assert "Seed TMA: body without the box" in summary
+    assert "Seed TMA (body without the box)" in summary
     assert "Min balance margin" not in summary
     # every line that says "balance" is about the centre of pressure
     for line in page.locator("#verdict-reasons li, #verdicts li").all_inner_texts():

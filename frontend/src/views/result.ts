@@ -59,10 +59,10 @@ export function summaryPanel(r: Result): HTMLElement {
   return h("div", { class: "summary-inner" },
     h("dl", {},
       ...dl("NIOSH LI", li === undefined ? "—" : fmt(li, 2), "li", level("LI", li)),
-      ...dl("Peak L5/S1 compression", peakC === undefined ? "—" : `${fmt(peakC, 0, "N")} (limits ${an.low_back?.action_limit_N ?? 3400} / ${an.low_back?.max_limit_N ?? 6400} N)`, "compression",
+      ...dl(`L5/S1 compression, peak (limits ${an.low_back?.action_limit_N ?? 3400} / ${an.low_back?.max_limit_N ?? 6400} N)`, peakC === undefined ? "—" : fmt(peakC, 0, "N"), "compression",
         level("peak_compression_N", peakC)),
-      ...dl("Balance: centre of pressure inside the feet, closest", copMargin === undefined ? "—" : fmt(copMargin * 100, 1, "cm"), "balance", level("min_cop_margin_m", copMargin)),
-      ...dl("Seed TMA: body without the box, to heel or toe", fmt(tmaMargin * 100, 1, "cm"), "margin", "muted"),
+      ...dl("Balance (centre of pressure), closest to heel or toe", copMargin === undefined ? "—" : fmt(copMargin * 100, 1, "cm"), "balance", level("min_cop_margin_m", copMargin)),
+      ...dl("Seed TMA (body without the box)", fmt(tmaMargin * 100, 1, "cm"), "margin", "muted"),
     ),
     peaks, solver);
 }

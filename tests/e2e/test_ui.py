@@ -105,7 +105,7 @@ def test_seed_task_submitted_from_the_form_shows_its_result(svc, page):
     assert page.evaluate("location.hash") == f"#/jobs/{job_id}"
     seen = page.evaluate("({status: [...window.__seen.status], progress: window.__seen.progress})")
     assert "succeeded" in seen["status"]
-    assert any(re.match(r"iter \d+, obj ", p) for p in seen["progress"]), seen
+    assert any(re.match(r"solver step \d+ · effort ", p) for p in seen["progress"]), seen
 
     with httpx.Client(base_url=svc.base_url) as c:
         result = c.get(f"/api/v1/jobs/{job_id}/result").raise_for_status().json()
@@ -124,7 +124,8 @@ def test_seed_task_submitted_from_the_form_shows_its_result(svc, page):
     for j in JOINTS:
         assert [limits[f"{j}_min"], limits[f"{j}_max"]] == model["joint_torque_limits_Nm"][j]
     tma = chart_data(page, "tma")
-    assert tma["t"] == tr["t"] and tma["TMA"] == tr["tma"]
+    assert tma["t"] == tr["t"] and tma["seed TMA: body without the box"] == tr["tma"]
+    assert tma["centre of pressure (balance)"] == result["analysis"]["balance"]["cop_x_m"]
     assert set(tma["heel"]) == {model["heel_x"]} and set(tma["toe"]) == {model["toe_x"]}
     low_back = result["analysis"]["low_back"]
     compression = chart_data(page, "compression")
@@ -294,7 +295,8 @@ def test_sweep_3x3_and_compare_through_the_ui(svc, page):
     page.select_option("#sweep-axis-0", "box.mass")
     page.fill("#sweep-values-0", "5, 10, 15")
     page.select_option("#sweep-axis-1", "end.y")
-    page.fill("#sweep-values-1", "1.0, 1.2, 1.37")
+    # End V in cm above the floor: the seed body's ankle is 6.63 cm up, so y = 1.0, 1.2, 1.37 m
+    page.fill("#sweep-values-1", "106.63, 126.63, 143.63")
     page.click("#sweep-submit")
     page.wait_for_function("document.body.dataset.sweepReady", timeout=400_000)
     sweep_id = page.evaluate("document.body.dataset.sweepReady")
@@ -320,6 +322,7 @@ def test_sweep_3x3_and_compare_through_the_ui(svc, page):
     page.wait_for_function("document.body.dataset.compareReady", timeout=60_000)
     with httpx.Client(base_url=svc.base_url) as c:
         cmp = c.get("/api/v1/compare", params={"ids": ",".join(ids)}).raise_for_status().json()
+    page.select_option("#compare-joint", "ankle")  # the view opens on the joint that differs most
     plotted = page.evaluate("window.__liftsim.charts.compare_angle.series")
     assert plotted["t"] == cmp["series"]["s"]
     for k, jid in enumerate(ids):

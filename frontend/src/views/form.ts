@@ -6,7 +6,7 @@ import type { FieldError, JobView } from "../api/types";
 import { h } from "../dom";
 import {
   BOX_FIELDS, DURATION_FIELD, ERGONOMICS_FIELDS, N_NODES_FIELD, POINT_FIELDS, SCALED_FIELDS,
-  checkNumber, getPath, setPath, type NumField,
+  checkNumber, getPath, parseNumber, setPath, type NumField,
 } from "./fields";
 import { handsPanel, percentileChooser } from "./form_workplace";
 import { posturesPanel } from "./form_postures";
@@ -15,7 +15,8 @@ import { drawSchematic } from "./schematic";
 type Task = Record<string, any>;
 
 export interface FormController {
-  load(task: Task): void;
+  /** Fill the form with `task`; `from` names the result it comes from (shown above the form). */
+  load(task: Task, from?: string): void;
   task(): Task;
   showErrors(errors: FieldError[], detail?: string): void;
 }
@@ -31,8 +32,8 @@ const browserChecks = !new URLSearchParams(location.search).has("novalidate"); /
 function numInput(f: NumField): HTMLElement {
   const id = `field-${f.path}`;
   const input = h("input", {
-    id, name: f.path, type: "number", step: f.step, inputmode: "decimal",
-    min: f.min !== undefined && !f.minExclusive ? f.min : undefined, max: f.max,
+    // text, not type=number: the field shows what was typed ("−2", "abc") and checkNumber says why
+    id, name: f.path, type: "text", inputmode: f.integer ? "numeric" : "decimal", autocomplete: "off",
     "aria-describedby": `error-${f.path}`, "data-path": f.path,
   });
   return h("div", { class: "field" },
@@ -65,7 +66,10 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
   let base: Task = {};
   const schematic = h("div", { class: "schematic", id: "schematic", role: "img", "aria-label": "Schematic of the task to scale: box at start and end on its surface, NIOSH H and V marked, body outline, floor and feet" });
   const formError = h("div", { class: "form-error", id: "form-error", role: "alert" });
-  const submit = h("button", { type: "submit", id: "submit-task", class: "primary" }, "Solve");
+  const holds = h("p", { class: "small form-holds", id: "form-holds", "aria-live": "polite" });
+  let holdsFrom: string | undefined;
+  const submit = h("button", { type: "submit", id: "submit-task", class: "primary", "aria-describedby": "submit-blocked" }, "Solve");
+  const blocked = h("span", { class: "error", id: "submit-blocked", "aria-live": "polite" });
   const subjectKind = h("div", { class: "field radios", role: "radiogroup", "aria-label": "Subject" },
     h("label", {}, h("input", { type: "radio", name: "subject-kind", value: "seed", id: "subject-seed", checked: true }), " Seed body (Table 3)"),
     h("label", {}, h("input", { type: "radio", name: "subject-kind", value: "scaled", id: "subject-scaled" }), " Scaled from stature and mass"),
@@ -108,17 +112,17 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     group("timing", "Timing", numInput(DURATION_FIELD)),
     group("subject", "Subject", subjectKind, scaledBox, percentile.el),
     group("objective", "Objective and transcription",
-      select("objective", "Objective", [["ankle_torque", "Ankle torque² (seed eq. 14)"], ["dynamic_effort", "Dynamic effort (Σ τ²)"], ["tma_constraint", "TMA constraint (heel–toe)"], ["calibrated", "Calibrated to measured lifts"], ["stored", "Weights of the stored task"]]),
-      select("technique", "Technique at lift-off", [["free", "Free (the objective decides)"], ["squat", "Squat (Stoop-Squat-Index ≤ 30)"], ["stoop", "Stoop (Stoop-Squat-Index ≥ 90)"]]),
-      select("transcription.kind", "Transcription", [["paper", "Paper: 5 control points, 10 sequences"], ["collocation", "Direct collocation"]]),
+      select("objective", "Objective", [["ankle_torque", "Least ankle torque (the seed paper's objective)"], ["dynamic_effort", "Least torque at all joints"], ["tma_constraint", "Least ankle torque, body's centre of mass kept over the feet"], ["calibrated", "Calibrated to measured lifts"], ["stored", "Weights of the stored task"]]),
+      select("technique", "Technique at lift-off", [["free", "Free (the objective decides)"], ["squat", "Squat: knees bent, back straight"], ["stoop", "Stoop: knees straight, back bent"]]),
+      select("transcription.kind", "Solution method", [["paper", "The seed paper's: 5 control points per joint, 10 time steps"], ["collocation", "Direct collocation (a finer time grid)"]]),
       nNodes, limitChecks),
     group("ergonomics", "NIOSH task inputs", ...ERGONOMICS_FIELDS.map(numInput),
       select("ergonomics.coupling", "Coupling", [["good", "Good"], ["fair", "Fair"], ["poor", "Poor"]])),
     formError,
-    h("div", { class: "actions" }, submit,
+    h("div", { class: "actions" }, submit, blocked,
       h("button", { type: "button", id: "reset-task", onclick: () => void resetToExample() }, "Reset to seed task")),
   );
-  panel.append(h("h2", { id: "form-title" }, "Task"), form);
+  panel.append(h("h2", { id: "form-title" }, "Task"), holds, form);
 
   const byPath = (path: string) => form.querySelector<HTMLInputElement | HTMLSelectElement>(`[data-path="${path}"]`)!;
   const objectiveStored = form.querySelector<HTMLOptionElement>('#field-objective option[value="stored"]')!;
@@ -142,27 +146,29 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
   function task(): Task {
     const t: Task = structuredClone(base);
     t.name = byPath("name").value;
-    for (const f of activeNumFields()) setPath(t, f.path, Number(byPath(f.path).value));
+    for (const f of activeNumFields()) setPath(t, f.path, parseNumber(byPath(f.path).value));
     const mode = subjectMode();
     if (mode === "seed") t.subject = "seed";
-    else if (mode === "scaled") t.subject = { stature_m: Number(byPath("subject.stature_m").value), mass_kg: Number(byPath("subject.mass_kg").value), table: byPath("subject.table").value };
+    else if (mode === "scaled") t.subject = { stature_m: parseNumber(byPath("subject.stature_m").value), mass_kg: parseNumber(byPath("subject.mass_kg").value), table: byPath("subject.table").value };
     else if (mode === "percentile") t.subject = percentile.subject(byPath("subject.table").value);
     const obj = byPath("objective").value;
     if (obj !== "stored") t.objective = obj;
     t.technique = byPath("technique").value;
     const kind = byPath("transcription.kind").value;
-    t.transcription = kind === "collocation" ? { kind, n_nodes: Number(byPath("transcription.n_nodes").value) }
+    t.transcription = kind === "collocation" ? { kind, n_nodes: parseNumber(byPath("transcription.n_nodes").value) }
       : { kind: "paper", limit_checks: byPath("transcription.limit_checks").value };
     t.ergonomics = { ...(t.ergonomics ?? {}), coupling: byPath("ergonomics.coupling").value };
-    for (const f of ERGONOMICS_FIELDS) t.ergonomics[f.path.split(".")[1]] = Number(byPath(f.path).value);
+    for (const f of ERGONOMICS_FIELDS) t.ergonomics[f.path.split(".")[1]] = parseNumber(byPath(f.path).value);
     const observed = postures.read();
     if (observed) t.postures = observed;
     else delete t.postures;
     return t;
   }
 
-  function load(t: Task): void {
+  function load(t: Task, from?: string): void {
     base = structuredClone(t);
+    holdsFrom = from;
+    holds.textContent = from ? `The form holds the task of the result ${from}.` : "The form holds the seed task.";
     clearErrors();
     byPath("name").value = String(t.name ?? "lift");
     const subject = t.subject ?? DEFAULT_SCALED;
@@ -188,13 +194,34 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     postures.load(t.postures);
     syncVisibility();
     hands.fromTask(task());
+    updateBlocked();
     redraw();
   }
 
   /** The subject changed: keep the hands where they are in the workplace (H, V), move x, y. */
   function keepHands(): void {
     writeModel(hands.toModel(task().subject));
-    hands.fromTask(task()); // the readout names the new ankle height
+    hands.readout(task()); // the readout names the new ankle height; the H and V fields keep what was typed
+  }
+
+  /** Every field whose value cannot be sent, with its reason: the hand fields always (a task
+   * solved from stale model-frame values would not be the one on screen), the rest unless
+   * ?novalidate hands the judging to the API. */
+  function blockers(): { label: string; message: string }[] {
+    const out: { label: string; message: string }[] = hands.check(task().subject);
+    if (browserChecks) for (const e of browserErrors()) out.push({ label: ALL_NUM.find((f) => f.path === e.field)?.label ?? e.field, message: e.message });
+    return out;
+  }
+
+  function updateBlocked(): boolean {
+    const b = blockers();
+    blocked.textContent = b.length ? `Not solved until fixed: ${b.map((x) => `${x.label} (${x.message})`).join("; ")}` : "";
+    return b.length > 0;
+  }
+
+  function markEdited(): void {
+    holds.textContent = holdsFrom ? `The form holds an edited copy of the task of the result ${holdsFrom}, not that result's task.`
+      : "The form holds an edited copy of the seed task.";
   }
 
   function clearErrors(): void {
@@ -205,6 +232,8 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
 
   function placeError(field: string, message: string): void {
     let path = field.replace(/^body\./, "");
+    // a model-frame wrist coordinate: also on the H or V field that was typed, in cm
+    hands.placeModelError(path, message, task().subject);
     for (;;) {
       const span = document.getElementById(`error-${path}`);
       if (span && form.contains(span)) {
@@ -222,7 +251,8 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     clearErrors();
     if (detail && errors.length === 0) formError.textContent = detail;
     for (const e of errors) placeError(e.field, e.message);
-    if (advanced.querySelector(".error:not(:empty)")) advanced.open = true; // a model-frame field is named
+    // a model-frame field is named that the H and V fields do not show
+    if (advanced.querySelector(".error:not(:empty)") && !hands.el.querySelector(".error:not(:empty)")) advanced.open = true;
     const first = form.querySelector<HTMLElement>('[aria-invalid="true"]');
     first?.focus();
   }
@@ -241,9 +271,11 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     drawSchematic(schematic, task());
   }
 
-  async function resetToExample(): Promise<void> {
+  async function resetToExample(initial = false): Promise<void> {
     try {
-      load((await api.exampleTask()) as Task);
+      const example = (await api.exampleTask()) as Task;
+      if (initial && holdsFrom) return; // a result opened first has filled the form already
+      load(example);
     } catch (e) {
       formError.textContent = `Could not load the example task: ${(e as Error).message}`;
     }
@@ -265,18 +297,25 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
       if (msg) el.setAttribute("aria-invalid", "true");
       else el.removeAttribute("aria-invalid");
     }
+    updateBlocked();
+    markEdited();
     redraw();
   });
   form.addEventListener("change", (ev) => {
     const el = ev.target as HTMLElement;
     syncVisibility();
     if (el instanceof HTMLInputElement && el.name === "subject-kind" || el.closest?.("#percentile-fields")) keepHands();
+    updateBlocked();
     redraw();
   });
   form.addEventListener("submit", async (ev) => {
     ev.preventDefault();
     const errs = browserChecks ? browserErrors() : [];
-    if (errs.length) return showErrors(errs);
+    if (errs.length) showErrors(errs);
+    if (updateBlocked()) { // refused: the task on screen is not one that can be sent
+      form.querySelector<HTMLElement>('[aria-invalid="true"]')?.focus();
+      return;
+    }
     clearErrors();
     submit.disabled = true;
     try {
@@ -290,7 +329,7 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
   });
 
   syncVisibility();
-  void resetToExample();
+  void resetToExample(true);
   window.__liftsim.formTask = () => task(); // the JSON task the form would submit (tests)
   return { load, task, showErrors };
 }

@@ -50,5 +50,10 @@ def test_balance_reports_cop_inside_the_feet_for_the_default_lift(result):
     b = result["analysis"]["balance"]
     assert b["min_cop_margin_m"] == pytest.approx(min(b["cop_margin_m"]))
     assert b["cop_inside_throughout"] == (b["min_cop_margin_m"] >= 0)
-    # the ankle-torque objective keeps the ankle torque, hence the CoP offset, small
+    assert b["cop_inside_throughout"]
+
+
+def test_the_ankle_objective_keeps_the_cop_near_the_ankle():
+    """The seed's ankle-torque objective keeps the ankle torque, hence the CoP offset, small."""
+    b = solve_task({**SEED_TASK, "objective": "ankle_torque"})["analysis"]["balance"]
     assert b["cop_inside_throughout"] and max(abs(x) for x in b["cop_x_m"]) < 0.05

@@ -15,12 +15,15 @@ def _P(weights):
     return con.task_param_vector(task, task_body(task), weights)
 
 
+Z = (0.0,) * (len(obj.TERMS) - 4)  # the terms added after the posture term, unused by these
+
+
 def test_existing_objectives_keep_their_weights():
-    assert obj.objective_spec("ankle_torque").weights == (1.0, 0.1, 1e-4, 0.0)
-    assert obj.objective_spec("dynamic_effort").weights == (0.0, 1.0, 1e-4, 0.0)
-    assert obj.objective_spec("tma_constraint").weights == (0.0, 1.0, 1e-4, 0.0)
-    assert obj.objective_spec({"weights": {"ankle_torque": 2.0}}).weights == (2.0, 0.2, 1e-4, 0.0)
-    assert obj.objective_spec({"weights": {"ankle_torque": 1, "dynamic_effort": 0.5}}).weights == (1.0, 0.5, 1e-4, 0.0)
+    assert obj.objective_spec("ankle_torque").weights == (1.0, 0.1, 1e-4, 0.0) + Z
+    assert obj.objective_spec("dynamic_effort").weights == (0.0, 1.0, 1e-4, 0.0) + Z
+    assert obj.objective_spec("tma_constraint").weights == (0.0, 1.0, 1e-4, 0.0) + Z
+    assert obj.objective_spec({"weights": {"ankle_torque": 2.0}}).weights == (2.0, 0.2, 1e-4, 0.0) + Z
+    assert obj.objective_spec({"weights": {"ankle_torque": 1, "dynamic_effort": 0.5}}).weights == (1.0, 0.5, 1e-4, 0.0) + Z
     assert obj.objective_spec("ankle_torque").reported_weights() == {
         "ankle_torque": 1.0, "dynamic_effort": 0.1, "joint_acceleration": 1e-4}
 
@@ -33,14 +36,16 @@ def test_running_cost_is_the_old_sum_plus_the_posture_term():
     T = P[con.PARAM_INDEX["duration"]][0]
     old = 0.7 * (tau[0] / s[0]) ** 2 + 0.3 * np.sum((tau / s) ** 2) + 2e-4 * np.sum((qdd * T**2) ** 2)
     assert float(ca.DM(obj.running_cost(tau, qdd, P))) == pytest.approx(old, rel=1e-12)  # no q: old terms only
-    assert float(ca.DM(obj.running_cost(tau, qdd, P, q))) == pytest.approx(old + 0.05 * np.sum(q**2), rel=1e-12)
+    rom = P[con.PARAM_INDEX["rom"]]
+    r = rom[5:] - rom[:5]  # the posture term is range-normalised (Marler et al. 2005)
+    assert float(ca.DM(obj.running_cost(tau, qdd, P, q))) == pytest.approx(old + 0.05 * np.sum((q / r) ** 2), rel=1e-12)
     P3 = _P((0.7, 0.3, 2e-4))  # a 3-weight vector leaves the posture weight at 0
     assert float(ca.DM(obj.running_cost(tau, qdd, P3, q))) == pytest.approx(old, rel=1e-12)
 
 
 def test_explicit_acceleration_weight_is_not_secondary():
     spec = obj.objective_spec({"weights": {"dynamic_effort": 1, "joint_acceleration": 3e-3, "neutral_posture": 0.02}})
-    assert spec.weights == (0.0, 1.0, 3e-3, 0.02)
+    assert spec.weights == (0.0, 1.0, 3e-3, 0.02) + Z
     assert spec.secondary_term["terms"] == {}
     assert spec.reported_weights()["neutral_posture"] == 0.02
 

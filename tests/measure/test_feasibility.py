@@ -15,10 +15,11 @@ from _data import millard  # noqa: E402
 from liftsim.measure import MeasuredLift  # noqa: E402
 from liftsim.measure.feasibility import feasibility_report, objective_terms  # noqa: E402
 from liftsim.measure.motion import joint_angles_rad, measured_result  # noqa: E402
-from liftsim.measure.task import extract_task, extraction_summary, lift_phase, segment_lengths_m  # noqa: E402
+from liftsim.measure.task import ExtractionError, extract_task, extraction_summary, lift_phase, segment_lengths_m  # noqa: E402
 from liftsim.model.body import JOINTS  # noqa: E402
+from liftsim.problem import objectives as obj  # noqa: E402
 from liftsim.model.newton_euler import link_kinematics  # noqa: E402
-from liftsim.problem.task import task_body  # noqa: E402
+from liftsim.problem.task import parse_task, task_body  # noqa: E402
 
 TASK = {"box": {"depth": 0.2, "height": 0.2, "mass": 5.0}, "start": {"x": 0.4, "y": 0.3}, "end": {"x": 0.4, "y": 0.9},
         "duration": 1.0, "subject": {"stature_m": 1.70, "mass_kg": 65.0}}
@@ -84,15 +85,18 @@ def test_objective_terms_of_a_held_posture_are_its_static_torques():
 
     q = np.radians(Q_START)
     still = _recording(lambda t: Q_START)
-    tau = inverse_dynamics_ne(q, np.zeros(5), np.zeros(5), task_body(TASK), TASK["box"]["mass"])
+    grip = parse_task(TASK).grip
+    tau = inverse_dynamics_ne(q, np.zeros(5), np.zeros(5), task_body(TASK), TASK["box"]["mass"], (grip.x, grip.y))
     lo, hi = torque_limits(task_body(TASK))
     s = np.maximum(np.abs(lo), np.abs(hi))
     terms = objective_terms(measured_result(still, TASK), TASK)["terms"]
-    assert set(terms) == {"ankle_torque", "dynamic_effort", "joint_acceleration", "neutral_posture"}
+    assert set(terms) == set(obj.TERMS)
     assert terms["ankle_torque"] == pytest.approx(10 * (tau[0] / s[0]) ** 2, rel=1e-6)
     assert terms["dynamic_effort"] == pytest.approx(10 * np.sum((tau / s) ** 2), rel=1e-6)
     assert terms["joint_acceleration"] == pytest.approx(0.0, abs=1e-9)
-    assert terms["neutral_posture"] == pytest.approx(10 * np.sum(q ** 2), rel=1e-6)
+    rom = task_body(TASK).joint_ranges_deg
+    lo_q, hi_q = (np.radians([rom[j][k] for j in JOINTS]) for k in (0, 1))  # range-normalised (Marler et al. 2005)
+    assert terms["neutral_posture"] == pytest.approx(10 * np.sum((q / (hi_q - lo_q)) ** 2), rel=1e-6)
 
 
 def test_recorded_postures_and_body_of_a_millard_trial():
@@ -147,11 +151,10 @@ def test_postures_that_hold_with_no_tolerance_keep_the_widest_and_are_refused():
     """Millard's recorded angles on the stature-scaled body (its trunk 8 cm longer than the
     recorded hip-shoulder line) miss the recorded wrist even at the widest tolerance."""
     from liftsim.measure.task import POSTURE_TOLERANCES_DEG
-    from liftsim.problem.errors import TaskUnreachable
-    from liftsim.problem.reach import check_reach
 
-    task = extract_task(millard(1), postures=("start", "end"), body="scaled")
-    assert task["postures"]["tolerance_deg"] == max(POSTURE_TOLERANCES_DEG)
-    with pytest.raises(TaskUnreachable):
-        check_reach(task)
+    # on the stature-scaled body even the widest tolerance leaves the wrist short: refused, naming postures
+    with pytest.raises(ExtractionError) as e:
+        extract_task(millard(1), postures=("start", "end"), body="scaled")
+    assert e.value.errors[0]["field"].startswith("postures")
+    assert f"± {max(POSTURE_TOLERANCES_DEG):g}°" in str(e.value)
     assert extract_task(millard(1), postures=("start", "end"), body="recording")["postures"]["tolerance_deg"] == 1.0

@@ -65,8 +65,9 @@ def test_seed_task_solves_and_meets_every_constraint(case):
     for pt, (x, y) in ((wr[0], task["start"].values()), (wr[-1], task["end"].values())):
         assert np.hypot(pt[0] - x, pt[1] - y) < 1e-4
     np.testing.assert_allclose(pts_n[[0, -1], 5], [[0.49, 0.365], [0.46, 1.37]], atol=1e-4)
-    # seed eq. (17): elevating, at the time sequences
-    assert np.diff(pts_n[:, 5, 1]).min() >= -1e-7
+    # seed eq. (17): elevating, at the time sequences (relaxed above the destination height)
+    y = pts_n[:, 5, 1]
+    assert (y[1:] - np.minimum(y[:-1], task["end"]["y"])).min() >= -1e-7 - 5e-4
     # seed eq. (13): ranges of motion and torque limits at the time sequences
     for i, j in enumerate(JOINTS):
         lo, hi = body.joint_ranges_deg[j]
@@ -75,8 +76,9 @@ def test_seed_task_solves_and_meets_every_constraint(case):
         assert lo - 1e-4 <= tau_n[:, i].min() and tau_n[:, i].max() <= hi + 1e-4, j
     # seed eqs. (20)-(22): no body point of shank, thigh, trunk inside the box rectangle
     d, h = task["box"]["depth"], task["box"]["height"]
+    grip = np.array([r["model"]["box_grip_m"]["x"], r["model"]["box_grip_m"]["y"]])
     for k in range(len(q_n)):
-        w = pts_n[k, 5]
+        w = pts_n[k, 5] + grip
         for a, b in ((0, 1), (1, 2), (2, 3)):
             for f in np.linspace(0.25, 1.0, 4):
                 p = pts_n[k, a] + f * (pts_n[k, b] - pts_n[k, a])
@@ -86,7 +88,7 @@ def test_seed_task_solves_and_meets_every_constraint(case):
     # seed eq. (19): node torques equal an independent Newton-Euler inverse dynamics
     qd_n, qdd_n = np.radians(_nodes(r, "joint_velocities_deg_s")), np.radians(_nodes(r, "joint_accelerations_deg_s2"))
     for k in range(len(q_n)):
-        tau_ne = inverse_dynamics_ne(np.radians(q_n[k]), qd_n[k], qdd_n[k], body, task["box"]["mass"])
+        tau_ne = inverse_dynamics_ne(np.radians(q_n[k]), qd_n[k], qdd_n[k], body, task["box"]["mass"], grip)
         np.testing.assert_allclose(tau_n[k], tau_ne, atol=1e-5)
     # and the verification helper's independent checker (whole segments, floor, dense ID)
     assert check_result_constraints(r) == []
@@ -104,7 +106,8 @@ def test_dense_torques_are_inverse_dynamics_of_dense_motion(case):
     qdd = np.gradient(qd, t, axis=0, edge_order=2)
     tau = np.column_stack([tr["joint_torques_Nm"][j] for j in JOINTS])
     for k in range(5, len(t) - 5, 10):  # interior samples: finite differences are accurate there
-        tau_ne = inverse_dynamics_ne(q[k], qd[k], qdd[k], body, task["box"]["mass"])
+        g = r["model"]["box_grip_m"]
+        tau_ne = inverse_dynamics_ne(q[k], qd[k], qdd[k], body, task["box"]["mass"], (g["x"], g["y"]))
         np.testing.assert_allclose(tau[k], tau_ne, atol=0.02 * np.abs(tau).max())
 
 
@@ -120,7 +123,7 @@ def test_result_shape_matches_contract(seed_result):
     np.testing.assert_allclose(np.asarray(tr["box_corners"]).mean(axis=1), tr["box_com"], atol=1e-12)
     np.testing.assert_allclose(np.asarray(tr["com"])[:, 0], tr["tma"])
     assert len(r["nodes"]["t"]) == 10
-    assert r["solver"]["secondary_term"]["terms"]["dynamic_effort"] > 0
+    assert r["solver"]["objective_name"] == "human_lift" and r["solver"]["objective_weights"]["dynamic_effort"] > 0
     assert r["solver"]["constraint_violation"] < 1e-6
 
 

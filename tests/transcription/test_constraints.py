@@ -8,7 +8,7 @@ from liftsim.model.body import SEED_BODY, body_param_vector
 from liftsim.problem import constraints as con
 from liftsim.problem.task import SEED_TASK, parse_task
 
-TASK = parse_task(SEED_TASK)
+TASK = parse_task({**SEED_TASK, "grip": "wrist"})  # the brute-force check below puts the box at the wrist
 P = con.task_param_vector(TASK, SEED_BODY, (1.0, 0.1, 1e-4))
 PB = body_param_vector(SEED_BODY)
 D, H = TASK.box.depth, TASK.box.height
@@ -35,8 +35,8 @@ def test_margins_are_conservative_and_detect_every_penetration():
     n_pen = 0
     for _ in range(120):
         q = rng.uniform([-0.8, -0.2, -0.5, -1.0, 0.0], [0.35, 2.3, 2.1, 3.1, 2.6])
-        smooth = np.asarray(con.collision_margins(q, ca.DM(P))).ravel()
-        exact = con.collision_margins_exact(q, PB, D, H)
+        smooth = np.asarray(con.collision_margins(q, ca.DM(P))).ravel()[: len(con.COLLISION_SEGMENTS)]
+        exact = con.collision_margins_exact(q, P)[: len(con.COLLISION_SEGMENTS)]
         assert (smooth <= exact + 1e-12).all()  # never optimistic
         assert (exact - smooth).max() < 0.02  # and at most ~2 cm conservative
         pen = _brute_penetration(q)

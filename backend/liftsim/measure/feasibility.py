@@ -30,8 +30,9 @@ from liftsim.analysis.balance import centre_of_pressure
 from liftsim.measure.format import JOINTS, MeasuredLift
 from liftsim.measure.motion import measured_result
 from liftsim.measure.task import LiftPhase, lift_phase
-from liftsim.model.body import body_param_vector, ranges_rad, torque_limits
+from liftsim.model.body import ranges_rad, torque_limits
 from liftsim.problem import objectives as obj
+from liftsim.problem.objectives import objective_spec
 from liftsim.problem.constraints import COLLISION_SEGMENTS, collision_margins_exact_batch, task_param_vector
 from liftsim.problem.task import parse_task, task_body
 
@@ -66,8 +67,12 @@ def objective_terms(result: dict[str, Any], task=None) -> dict[str, Any]:
     tau = np.array([tr["joint_torques_Nm"][j] for j in JOINTS], dtype=float)
     q = np.radians([tr["joint_angles_deg"][j] for j in JOINTS])
     qdd = np.radians([tr["joint_accelerations_deg_s2"][j] for j in JOINTS])
+    s = (t - t[0]) / (t[-1] - t[0])
+    posture = obj.posture_term(q, P)
     per_sample = {"ankle_torque": obj.ankle_term(tau, P), "dynamic_effort": obj.effort_term(tau, P),
-                  "joint_acceleration": obj.acceleration_term(qdd, P), "neutral_posture": obj.posture_term(q)}
+                  "joint_acceleration": obj.acceleration_term(qdd, P), "neutral_posture": posture,
+                  "joint_limits": obj.limit_term(q, P), "placement_posture": s * posture,
+                  "low_back": obj.low_back_term(tau, P)}
     T = float(t[-1] - t[0])
     terms = {k: float(10.0 / T * np.trapezoid(np.asarray(v, dtype=float).ravel(), t)) for k, v in per_sample.items()}
     weights = dict(zip(obj.TERMS, spec.weights))
@@ -97,10 +102,10 @@ def feasibility_report(m: MeasuredLift, task: dict[str, Any], phase: LiftPhase |
                                [float(lo_t[i]), float(hi_t[i])]))
     points = np.stack([np.asarray(tr["points"][k], dtype=float).T for k in tr["points"]], axis=1)  # (2, 6, n)
     phis = np.radians(np.stack([tr["body_angle_deg"][b] for b in tr["body_angle_deg"]], axis=1))
-    margins = collision_margins_exact_batch(points, phis, body_param_vector(body), tk.box.depth, tk.box.height)
+    margins = collision_margins_exact_batch(points, phis, task_param_vector(tk, body, objective_spec(tk.objective).weights))
     for k, seg in enumerate(COLLISION_SEGMENTS):
         rows.append(_violation("collision", seg, -margins[:, k], t, "m", 0.0))
-    box_bottom = points[1, 5] - tk.box.height / 2
+    box_bottom = points[1, 5] + tk.grip.y - tk.box.height / 2
     rows.append(_violation("floor", "box bottom", -body.ankle_height - box_bottom, t, "m", -body.ankle_height))
     cop = centre_of_pressure(mr)["cop_x_m"]
     rows.append(_violation("balance", "centre of pressure", _bounds_excess(cop, body.heel_x, body.toe_x), t, "m",

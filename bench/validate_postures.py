@@ -29,7 +29,8 @@ from liftsim.problem.errors import SolveFailed, TaskUnreachable  # noqa: E402
 from liftsim.solve import solve_task  # noqa: E402
 
 TRIALS = [HERE / "data" / "millard2017" / f"stoop{n}.json" for n in (1, 2, 3)]
-PROBLEMS = {"default": {}, "calibrated": {"objective": "calibrated"}, "dynamic_effort": {"objective": "dynamic_effort"}}
+PROBLEMS = {"default": {}, "ankle_torque": {"objective": "ankle_torque"}, "calibrated": {"objective": "calibrated"},
+            "dynamic_effort": {"objective": "dynamic_effort"}}
 
 
 def _broken(report: dict) -> str:

@@ -112,7 +112,7 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     group("timing", "Timing", numInput(DURATION_FIELD)),
     group("subject", "Subject", subjectKind, scaledBox, percentile.el),
     group("objective", "Objective and transcription",
-      select("objective", "Objective", [["ankle_torque", "Least ankle torque (the seed paper's objective)"], ["dynamic_effort", "Least torque at all joints"], ["tma_constraint", "Least ankle torque, body's centre of mass kept over the feet"], ["calibrated", "Calibrated to measured lifts"], ["stored", "Weights of the stored task"]]),
+      select("objective", "Objective", [["human_lift", "As people lift (default: least effort, upright at placement)"], ["ankle_torque", "Least ankle torque (the seed paper's objective)"], ["dynamic_effort", "Least torque at all joints"], ["tma_constraint", "Least torque at all joints, the body's centre of mass kept over the feet"], ["calibrated", "Calibrated to measured lifts"], ["stored", "Weights of the stored task"]]),
       select("technique", "Technique at lift-off", [["free", "Free (the objective decides)"], ["squat", "Squat: knees bent, back straight"], ["stoop", "Stoop: knees straight, back bent"]]),
       select("transcription.kind", "Solution method", [["paper", "The seed paper's: 5 control points per joint, 10 time steps"], ["collocation", "Direct collocation (a finer time grid)"]]),
       nNodes, limitChecks),
@@ -184,9 +184,9 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
       byPath(f.path).value = typeof v === "number" ? String(v) : "";
     }
     byPath("subject.table").value = String(scaled.table ?? "de_leva_1996");
-    const objIsName = typeof (t.objective ?? "ankle_torque") === "string";
+    const objIsName = typeof (t.objective ?? "human_lift") === "string";
     objectiveStored.hidden = objIsName;
-    byPath("objective").value = objIsName ? String(t.objective ?? "ankle_torque") : "stored";
+    byPath("objective").value = objIsName ? String(t.objective ?? "human_lift") : "stored";
     byPath("technique").value = String(t.technique ?? "free");
     byPath("transcription.kind").value = String(values.transcription.kind ?? "paper");
     byPath("transcription.limit_checks").value = String(values.transcription.limit_checks ?? "adaptive");

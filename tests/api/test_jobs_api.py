@@ -33,7 +33,7 @@ def test_submit_returns_202_location_and_normalised_task(client):
     job = r.json()
     assert r.headers["location"] == f"/api/v1/jobs/{job['id']}"
     assert job["status"] == "queued" and job["attempts"] == 0 and job["has_result"] is False
-    assert job["task"]["objective"] == "ankle_torque" and job["task"]["transcription"] == {"kind": "paper", "limit_checks": "adaptive"}
+    assert job["task"]["objective"] == "human_lift" and job["task"]["transcription"] == {"kind": "paper", "limit_checks": "adaptive"}
     assert job["task"]["preset"] == "default" and job["task"]["ranges"] == "lifting"
     assert job["task"]["subject"] == {"stature_m": 1.70, "mass_kg": 65.0, "table": "de_leva_1996"}
     assert job["task"]["ergonomics"]["coupling"] == "good"  # defaults filled in

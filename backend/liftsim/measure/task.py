@@ -180,16 +180,10 @@ def extract_task(m: MeasuredLift, phase: LiftPhase | None = None, *, postures: t
         "duration": round(phase.duration_s, 4),
         "subject": subject_of(m),
     }
-    floor_y = -body_for_subject(parse_task({**task, "grip": "wrist"}).subject).ankle_height
-    grip = recorded_grip(m, phase, task["start"]["y"], floor_y)
-    if grip is not None:
-        task["grip"] = grip
-        # a recorded box path that passes through the derived end surface (e.g. a box put down
-        # nearer the body than it was picked up) says the workplace is not as derived: keep the floor only
-        parsed = parse_task(task)
-        box = (np.asarray(m.box_com, dtype=float) - origin)[phase.window]
-        if path_enters(task_surfaces(parsed, -floor_y)["end"], box, parsed.box.depth, parsed.box.height):
-            task["surfaces"] = "none"
+    try:
+        _recorded_workplace(m, phase, task, origin)
+    except ValidationError:  # the task itself is invalid: refused below, naming its field
+        pass
     if postures:
         task["postures"] = recorded_postures(m, phase, tuple(postures))
     if body == "recording":
@@ -207,6 +201,21 @@ def extract_task(m: MeasuredLift, phase: LiftPhase | None = None, *, postures: t
     except TaskUnreachable as exc:
         raise ExtractionError.of(exc.field, str(exc)) from None
     return normalised
+
+
+def _recorded_workplace(m: MeasuredLift, phase: LiftPhase, task: dict[str, Any], origin) -> None:
+    """The recording's grip into `task`; `"surfaces": "none"` where the recorded box path passes
+    through the derived end surface (e.g. a box put down nearer the body than it was picked up:
+    the workplace is not as derived, so only the floor is kept)."""
+    floor_y = -body_for_subject(parse_task({**task, "grip": "wrist"}).subject).ankle_height
+    grip = recorded_grip(m, phase, task["start"]["y"], floor_y)
+    if grip is None:
+        return
+    task["grip"] = grip
+    parsed = parse_task(task)
+    box = (np.asarray(m.box_com, dtype=float) - origin)[phase.window]
+    if path_enters(task_surfaces(parsed, -floor_y)["end"], box, parsed.box.depth, parsed.box.height):
+        task["surfaces"] = "none"
 
 
 def fit_postures(task: dict[str, Any]) -> dict[str, Any]:

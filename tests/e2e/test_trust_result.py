@@ -107,10 +107,15 @@ def test_li_bands_have_their_own_colours_and_a_joint_at_100_percent_is_red(svc, 
     assert re.search(r"knee needs 100 % of its strength at t = \d\.\d\d s", first.inner_text())
 
 
-def test_balance_is_the_centre_of_pressure_and_the_tma_is_not_a_red_failure(svc, page, job):
-    job_id, result = job
+def test_balance_is_the_centre_of_pressure_and_the_tma_is_not_a_red_failure(svc, page):
+    # the seed lift under the seed's ankle objective: its TMA (body without the box) behind the heel, balanced
+    with httpx.Client(base_url=svc.base_url) as c:
+        job_id = c.post("/api/v1/jobs", json={**SEED_TASK, "objective": "ankle_torque"}).raise_for_status().json()["id"]
+    assert svc.wait_for_job(job_id)["status"] == "succeeded"
+    with httpx.Client(base_url=svc.base_url) as c:
+        result = c.get(f"/api/v1/jobs/{job_id}/result").raise_for_status().json()
     bal = result["analysis"]["balance"]
-    assert bal["min_margin_m"] < 0 < bal["min_cop_margin_m"]  # the seed lift: TMA behind the heel, balanced
+    assert bal["min_margin_m"] < 0 < bal["min_cop_margin_m"]
     _open(page, svc, job_id)
     summary = page.inner_text("#summary")
     assert "Balance (centre of pressure)" in summary

@@ -89,13 +89,18 @@ def _request(world, method: str, path: str, key: str | None, *, for_cancel: bool
     assert not unknown, f"{method} {path}: teach this test how to fill {unknown}"
     job = world["queued"] if path.endswith("/cancel") else world["done"][0]
     sweep = world["sweep"]
-    if method == "DELETE":  # a fresh job or sweep of alice's for each call: the shared ones stay
+    measurement = world["measurement"]
+    if method == "DELETE":  # a fresh job, sweep or measurement of alice's for each call: the shared ones stay
         job, sweep = _fresh(world, "/api/v1/jobs", SEED_TASK), _fresh(world, "/api/v1/sweeps", SWEEP)
-    url = path.replace("{job_id}", job).replace("{sweep_id}", sweep).replace("{measurement_id}", world["measurement"])
+        if "{measurement_id}" in path:
+            r = world["client"].post("/api/v1/measurements", content=MEASURED, headers={"X-API-Key": ALICE})
+            assert r.status_code == 201, r.text
+            measurement = r.json()["id"]
+    url = path.replace("{job_id}", job).replace("{sweep_id}", sweep).replace("{measurement_id}", measurement)
     kw: dict = {"headers": {"X-API-Key": key} if key else {}}
     if path == "/api/v1/compare":
         kw["params"] = {"ids": ",".join(world["done"])}
-    if path.endswith("/compare-scene.viser"):
+    if path.endswith("/compare-scene.viser") or path.endswith("/compare-scene-link"):
         kw["params"] = {"ghost": world["done"][1]}
     if path == "/api/v1/measurements/{measurement_id}/compare":
         kw["params"] = {"job_id": world["done"][0]}

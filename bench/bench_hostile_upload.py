@@ -4,8 +4,9 @@ declaring 1.5 million frames and no markers) in flight at once, against a live `
     .venv/bin/python bench/bench_hostile_upload.py                 # 3 rounds
     .venv/bin/python bench/bench_hostile_upload.py --rounds 5 --uploads 20
 
-A poller GETs /api/v1/health every --health-interval seconds on a fixed clock (open loop: a slow
-answer shows as latency) from before the first upload of a round until its last answer. Prints
+A poller, in a process of its own, GETs /api/v1/health every --health-interval seconds on a fixed
+clock (open loop: a slow answer shows as latency) from before the first upload of a round until
+its last answer. Prints
 the health p50/p99/max, the uploads' p50/max and the hostile C3D's status and answer time.
 Only 127.0.0.0/8 is contacted.
 """
@@ -15,6 +16,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import json
+import multiprocessing as mp
 import os
 import statistics
 import sys
@@ -63,13 +65,11 @@ def _resampled(d: dict, t: np.ndarray, n: int) -> bytes:
     return json.dumps(out, separators=(",", ":")).encode()
 
 
-async def one_round(base: str, body: bytes, n_uploads: int, interval_s: float) -> dict:
+async def _poll(base: str, interval_s: float, stop) -> tuple[list[float], list[str]]:
+    """GET /health every `interval_s` on a fixed clock (open loop) until `stop` is set."""
     health: list[float] = []
     errors: list[str] = []
-    done = asyncio.Event()
-    # idle connections expire before uvicorn's 5 s keep-alive does, so none is reused as the server closes it
-    limits = httpx.Limits(max_connections=n_uploads + 40, keepalive_expiry=2.0)
-    async with httpx.AsyncClient(base_url=base, headers={"X-API-Key": KEY}, timeout=120, limits=limits) as http:
+    async with httpx.AsyncClient(base_url=base, timeout=120, limits=httpx.Limits(max_connections=40, keepalive_expiry=2.0)) as http:
 
         async def probe():
             t0 = time.perf_counter()
@@ -82,13 +82,28 @@ async def one_round(base: str, body: bytes, n_uploads: int, interval_s: float) -
             if r.status_code != 200:
                 errors.append(f"{r.status_code} {r.text[:100]}")
 
-        async def poller():
-            tasks, next_t = [], time.perf_counter()
-            while not done.is_set():
-                tasks.append(asyncio.create_task(probe()))
-                next_t += interval_s
-                await asyncio.sleep(max(0.0, next_t - time.perf_counter()))
-            await asyncio.gather(*tasks)
+        tasks, next_t = [], time.perf_counter()
+        while not stop.is_set():
+            tasks.append(asyncio.create_task(probe()))
+            next_t += interval_s
+            await asyncio.sleep(max(0.0, next_t - time.perf_counter()))
+        await asyncio.gather(*tasks)
+    return health, errors
+
+
+def poller_process(base: str, interval_s: float, stop, out) -> None:
+    """The health poller in a process of its own, so the uploads' client work never delays a probe."""
+    out.put(asyncio.run(_poll(base, interval_s, stop)))
+
+
+async def one_round(base: str, body: bytes, n_uploads: int, interval_s: float) -> dict:
+    ctx = mp.get_context("spawn")
+    stop, out = ctx.Event(), ctx.Queue()
+    poller = ctx.Process(target=poller_process, args=(base, interval_s, stop, out))
+    poller.start()
+    # idle connections expire before uvicorn's 5 s keep-alive does, so none is reused as the server closes it
+    limits = httpx.Limits(max_connections=n_uploads + 10, keepalive_expiry=2.0)
+    async with httpx.AsyncClient(base_url=base, headers={"X-API-Key": KEY}, timeout=120, limits=limits) as http:
 
         async def upload(content: bytes, fmt: str):
             t0 = time.perf_counter()
@@ -96,11 +111,11 @@ async def one_round(base: str, body: bytes, n_uploads: int, interval_s: float) -
                                 headers={"Content-Type": "application/octet-stream"})
             return r, time.perf_counter() - t0
 
-        poll = asyncio.create_task(poller())
-        await asyncio.sleep(0.2)
+        await asyncio.sleep(1.0)  # the poller's own start
         results = await asyncio.gather(upload(hostile_c3d(), "c3d"), *(upload(body, "json") for _ in range(n_uploads)))
-        done.set()
-        await poll
+        stop.set()
+        health, errors = out.get()
+        poller.join()
         for r in (await http.get("/api/v1/measurements?limit=100")).json()["data"]:
             await http.delete(f"/api/v1/measurements/{r['id']}")  # keep within the per-user quota
     (hostile, hostile_s), uploads = results[0], results[1:]

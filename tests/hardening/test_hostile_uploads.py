@@ -221,3 +221,28 @@ def test_parser_processes_do_not_outlive_a_killed_api(tmp_path):
     for pid in left:
         os.kill(int(pid), 9)
     assert not left
+
+
+def test_an_upload_is_stored_as_a_json_document_encoded_once(db_client, db_url):
+    """The recording leaves the parser process encoded (db/models.JSONDocument): the database
+    holds a JSON object (not a JSON string of it), read back equal to the upload's own parse,
+    and data_bytes is the size of that stored encoding."""
+    import sqlalchemy as sa
+
+    from liftsim.db.engine import write_session
+    from liftsim.db.measurements import encoded
+    from liftsim.measure.format import MeasuredLift
+
+    raw = STOOP1.read_bytes()
+    r = db_client.post("/api/v1/measurements?name=stoop%201", content=raw, headers={"Content-Type": "application/json"})
+    assert r.status_code == 201, r.text
+    mid = r.json()["id"]
+    expected = MeasuredLift.model_validate({**json.loads(raw), "name": "stoop 1"}).model_dump(mode="json", exclude_none=True)
+    assert db_client.get(f"/api/v1/measurements/{mid}/data").json() == expected
+    typeof = "json_typeof(data)" if db_url.startswith("postgresql") else "json_type(data)"
+    with write_session(db_url) as s:
+        kind, size, name = s.execute(sa.text(f"SELECT {typeof}, data_bytes, name FROM measurements WHERE id = :i"),
+                                     {"i": mid}).one()
+        stored = s.execute(sa.text("SELECT data FROM measurements WHERE id = :i"), {"i": mid}).scalar_one()
+    assert kind == "object" and name == "stoop 1"
+    assert size == len(encoded(expected)) == len(encoded(json.loads(stored) if isinstance(stored, str) else stored))

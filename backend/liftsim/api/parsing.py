@@ -4,7 +4,7 @@ A pool of `upload_parse_workers` processes (spawned, so no lock held by an API t
 inherited) runs measure/upload.parse_upload. Each parse has a time budget (an interval timer in
 the worker, and the API's own wait as a backstop: a worker past it is killed and the pool
 replaced) and a memory budget (RLIMIT_AS set in each worker to its size at start plus
-`upload_parse_memory_mb`). At most as many parses as workers are in flight; the rest wait
+`upload_parse_memory_mb`), at a lower CPU priority than the API (PARSE_NICENESS). At most as many parses as workers are in flight; the rest wait
 their turn without holding the budget.
 """
 
@@ -22,6 +22,9 @@ from typing import Any
 
 from liftsim.settings import Settings
 
+# parsing is background work: the API process's answers come first when both want the CPU
+# (Linux scheduler weights: a process 10 nice levels lower gets about a tenth of the share)
+PARSE_NICENESS = 10
 _lock = threading.Lock()
 _pools: dict[tuple[int, int], ProcessPoolExecutor] = {}
 _slots: dict[tuple[int, asyncio.AbstractEventLoop], asyncio.Semaphore] = {}
@@ -59,6 +62,7 @@ def _die_with(parent_pid: int) -> None:
 
 def _init_worker(memory_mb: int, parent_pid: int) -> None:
     _die_with(parent_pid)
+    os.nice(PARSE_NICENESS)
     import liftsim.measure.upload  # noqa: F401  (imports count against the process, not the parse)
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C stops the API, which stops the pool
@@ -76,12 +80,19 @@ def _timed_out(signum, frame):
 
 
 def _run(timeout_s: float, memory_mb: int, args: tuple) -> tuple:
+    """(encoded recording, its columns, None) or (None, None, errors): the recording leaves the
+    worker as one string, so the API neither decodes nor re-encodes it (db/models.JSONDocument)."""
+    from liftsim.db.measurements import encoded, summary_columns
     from liftsim.measure.upload import parse_upload
 
     old = signal.signal(signal.SIGALRM, _timed_out)
     signal.setitimer(signal.ITIMER_REAL, timeout_s)
     try:
-        return parse_upload(*args)
+        data, summary, errors = parse_upload(*args)
+        if data is None:
+            return None, None, errors
+        text = encoded(data)
+        return text, {"name": data.get("name", "measured lift"), **summary_columns(data, summary, text)}, None
     except _OverTime:
         return None, None, ("timeout", f"parsing took longer than {timeout_s:g} s (upload_parse_timeout_s)")
     except MemoryError:
@@ -141,7 +152,9 @@ def _slot(settings: Settings) -> asyncio.Semaphore:
 
 
 async def parse_upload_bounded(settings: Settings, *args: Any) -> tuple:
-    """measure/upload.parse_upload(*args) in a worker process, within the settings' budgets."""
+    """measure/upload.parse_upload(*args) in a worker process, within the settings' budgets:
+    (the recording as compact JSON text, the columns stored beside it, None) or (None, None,
+    [{field, message}])."""
     timeout_s, memory_mb = settings.upload_parse_timeout_s, settings.upload_parse_memory_mb
     async with _slot(settings):
         for attempt in range(2):  # a pool broken by a killed worker is replaced once
@@ -150,7 +163,7 @@ async def parse_upload_bounded(settings: Settings, *args: Any) -> tuple:
             try:
                 future = loop.run_in_executor(pool, _run, timeout_s, memory_mb, args)
                 # the worker's own timer refuses in time; this wait is the backstop for a worker stuck in C code
-                data, summary, errors = await asyncio.wait_for(future, 2 * timeout_s + 10.0)
+                text, columns, errors = await asyncio.wait_for(future, 2 * timeout_s + 10.0)
             except asyncio.TimeoutError:
                 _discard(settings, pool)
                 raise ParseRefused(f"parsing took longer than {timeout_s:g} s (the parser did not stop)",
@@ -163,5 +176,5 @@ async def parse_upload_bounded(settings: Settings, *args: Any) -> tuple:
             if isinstance(errors, tuple):
                 kind, message = errors
                 raise ParseRefused(message, "upload_parse_timeout_s" if kind == "timeout" else "upload_parse_memory_mb")
-            return data, summary, errors
+            return text, columns, errors
     raise AssertionError("unreachable")

@@ -24,8 +24,8 @@ from liftsim.api.parsing import ParseRefused, parse_upload_bounded
 from liftsim.api.routes_analysis import _result_or_404
 from liftsim.api.schemas import iso
 from liftsim.db.engine import write_session
-from liftsim.db.measurements import QuotaExceeded, delete_owned, insert_within_quota, summary_columns
-from liftsim.db.models import Measurement
+from liftsim.db.measurements import QuotaExceeded, delete_owned, insert_within_quota
+from liftsim.db.models import JSONText, Measurement
 from liftsim.measure.compare import compare_lift
 from liftsim.measure.format import MeasuredLift
 from liftsim.measure.task import ExtractionError, extract_task, extraction_summary
@@ -127,19 +127,18 @@ async def upload_measurement(
     box = {k: v for k, v in (("mass_kg", box_mass_kg), ("depth_m", box_depth_m), ("height_m", box_height_m)) if v is not None}
     markers = tuple(b.strip() for b in box_markers.split(",") if b.strip()) if box_markers else ()
     try:
-        data, summary, errors = await parse_upload_bounded(settings, format, raw, subject, box, name, markers,
+        text, columns, errors = await parse_upload_bounded(settings, format, raw, subject, box, name, markers,
                                                            settings.max_c3d_cells)
     except ParseRefused as exc:
         return problem_response(422, f"upload refused: {exc}", errors=exc.errors, limit=exc.limit)
     if errors:
         return validation_problem(errors)
-    row = await run_in_threadpool(_store, settings, owner, format, data, summary)
+    row = await run_in_threadpool(_store, settings, owner, format, JSONText(text), columns)
     return JSONResponse(_public(row).model_dump(), status_code=201, headers={"Location": f"/api/v1/measurements/{row.id}"})
 
 
-def _store(settings, owner: str, fmt: str, data: dict, summary: dict) -> Measurement:
-    row = Measurement(id=str(uuid.uuid4()), owner=owner, name=data.get("name", "measured lift"), source_format=fmt,
-                      data=data, **summary_columns(data, summary))
+def _store(settings, owner: str, fmt: str, data: JSONText, columns: dict) -> Measurement:
+    row = Measurement(id=str(uuid.uuid4()), owner=owner, source_format=fmt, data=data, **columns)
     try:
         with write_session(settings.database_url) as session:
             insert_within_quota(session, row, settings.max_measurements_per_user, settings.max_measurement_bytes_per_user)

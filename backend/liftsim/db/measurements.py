@@ -24,9 +24,16 @@ class QuotaExceeded(Exception):
         self.limit, self.status = limit, status
 
 
-def summary_columns(data: dict[str, Any], summary: dict[str, Any]) -> dict[str, Any]:
-    return {"source": data.get("source"), "n_samples": summary["n_samples"], "duration_s": summary["duration_s"],
-            "data_bytes": len(json.dumps(data, separators=(",", ":"))), "summary": summary}
+def encoded(data: dict[str, Any]) -> str:
+    """Compact JSON, ASCII only (so its length is its size in bytes): as stored and as counted."""
+    return json.dumps(data, separators=(",", ":"))
+
+
+def summary_columns(data: dict[str, Any], summary: dict[str, Any], data_text: str | None = None) -> dict[str, Any]:
+    """The columns stored beside `data` (`data_text`: its encoding, when already made)."""
+    return {"source": data.get("source"), "n_samples": summary["n_samples"],
+            "duration_s": summary["duration_s"], "data_bytes": len(data_text if data_text is not None else encoded(data)),
+            "summary": summary}
 
 
 def insert_within_quota(session: Session, row: Measurement, max_count: int, max_bytes: int) -> None:

@@ -7,6 +7,7 @@ from typing import Any
 
 from sqlalchemy import JSON, DateTime, Float, ForeignKey, Index, Integer, LargeBinary, String, Text, UniqueConstraint
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column
+from sqlalchemy.types import TypeDecorator
 
 from liftsim.db.status import TERMINAL_STATUSES, JobStatus
 
@@ -20,6 +21,30 @@ def utcnow() -> dt.datetime:
 
 class Base(DeclarativeBase):
     pass
+
+
+class JSONText(str):
+    """A JSON document already encoded (compact): a JSONDocument column stores it as it is."""
+
+
+class JSONDocument(TypeDecorator):
+    """A JSON column that also takes a JSONText, stored without being decoded and encoded again.
+
+    An upload's recording is encoded once, in the parser process (api/parsing.py), so the API
+    process never walks a megabyte of numbers while it also answers other requests. Read back,
+    it is a plain decoded JSON value, as from JSON. Same DDL as JSON (no migration)."""
+
+    impl = JSON
+    cache_ok = True
+
+    def bind_processor(self, dialect):
+        encode = self.impl_instance.bind_processor(dialect)
+
+        def process(value):
+            if isinstance(value, JSONText):
+                return str(value)
+            return encode(value) if encode else value
+        return process
 
 
 class Sweep(Base):
@@ -81,7 +106,7 @@ class Measurement(Base):
     owner: Mapped[str] = mapped_column(String(100))
     name: Mapped[str] = mapped_column(String(200))
     source_format: Mapped[str] = mapped_column(String(8))  # json | csv | trc | mot | sto | c3d
-    data: Mapped[Any] = mapped_column(JSON)  # the MeasuredLift as JSON
+    data: Mapped[Any] = mapped_column(JSONDocument)  # the MeasuredLift as JSON (a JSONText at upload)
     created_at: Mapped[dt.datetime] = mapped_column(DateTime, default=utcnow)
     source: Mapped[str | None] = mapped_column(Text, nullable=True)
     n_samples: Mapped[int] = mapped_column(Integer)

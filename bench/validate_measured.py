@@ -4,8 +4,9 @@ For each stoop trial of Millard, Sreenivasa & Mombaur 2017 (bench/data/millard20
 task is extracted from the measurement (lift-off to placement, wrist start/end in the ankle
 frame, subject scaled from 1.73 m and 81.68 kg), solved under each objective, and compared on
 time-normalised angles. Prints, per trial and per angle, the RMSE in degrees, then the
-measured lift's own verdicts from inverse dynamics. The problems compared (all on the
-measured subject's scaled body):
+measured lift's own verdicts from inverse dynamics. `--body recording` gives every task the
+recording's mean segment lengths instead (the comparison body, measure/task.py). The problems
+compared (on the measured subject's scaled body unless --body recording):
 - `seed`: the seed preset (ankle-torque objective, AAOS ranges, limits at the 10 sequences);
 - `default`: today's default preset (problem/task.py `PRESETS`);
 - `default+effort`: the default preset with the dynamic-effort objective, for reference;
@@ -46,10 +47,12 @@ PROBLEMS = {"seed": {"preset": "seed"}, "default": {}, "default+effort": {"objec
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--problems", default=",".join(PROBLEMS), help=f"comma-separated, of {', '.join(PROBLEMS)}")
+    ap.add_argument("--body", default="scaled", choices=("scaled", "recording"),
+                    help="the task's body: scaled from stature and mass, or the recording's segment lengths")
     args = ap.parse_args()
     objectives = args.problems.split(",")
     head = f"{'trial':<8} {'problem':<15} {'status':<16}" + "".join(f"{s[:8]:>9}" for s in SEGMENTS) + f"{'mean':>8}"
-    print("segment-angle RMSE, degrees (time-normalised lift phase, 101 samples)")
+    print(f"segment-angle RMSE, degrees (time-normalised lift phase, 101 samples); body {args.body}")
     print(head)
     joint_rows, means = [], {o: [] for o in objectives}
     verdicts, ssi = [], []
@@ -58,7 +61,7 @@ def main() -> None:
         ph = lift_phase(m)
         ssi.append(f"{path.stem}: measured {stoop_squat_index(joint_angles_rad(m)[ph.i_start]):.0f}")
         for obj in objectives:
-            task = extract_task(m, ph, **PROBLEMS[obj])
+            task = extract_task(m, ph, body=args.body, **PROBLEMS[obj])
             res = solve_task(task)
             c = compare_lift(res, m, ph, with_verdicts=(obj == objectives[-1]))
             seg, jt = c["segment_angles"], c["joint_angles"]
@@ -84,7 +87,7 @@ def main() -> None:
     print("\nStoop-Squat-Index at lift-off (0 squat .. 100 stoop; problem/technique.py):")
     for line in ssi:
         print("  " + line)
-    print("\nmeasured lifts' own verdicts (inverse dynamics of the measured motion, scaled body, box at the wrist):")
+    print(f"\nmeasured lifts' own verdicts (inverse dynamics of the measured motion, {args.body} body, recorded grip):")
     for stem, lines, cop in verdicts:
         print(f"  {stem}: COP vs predicted TMA RMSE {100 * cop['rmse_m']:.1f} cm; COP vs measured-motion TMA "
               f"{100 * cop['measured_tma_rmse_m']:.1f} cm; COP vs measured-motion model COP "

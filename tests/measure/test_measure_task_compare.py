@@ -137,6 +137,27 @@ def test_measured_verdicts_against_force_plates_and_the_sources_l5s1(n):
     assert a["low_back"]["peak_moment_Nm"] == pytest.approx(float(l5s1.min()), rel=0.02)
 
 
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_the_comparison_body_puts_the_model_cop_on_the_force_plates(n):
+    """The centre of pressure of body and box of the measured motion (analysis/balance.py) against
+    the force plates, which no part of the model saw. On the body scaled from stature and mass
+    (de Leva proportions) it is 3.5-4.8 cm off on average, because the scaled segments put the
+    masses elsewhere than the recorded joint centres do; on the comparison body (`body:
+    "recording"`, the recording's segment lengths) it follows the plates within 2 cm RMSE, with
+    a bias under 1 cm."""
+    m = millard(n)
+    ph = lift_phase(m)
+    errors = {}
+    for body in ("scaled", "recording"):
+        task = extract_task(m, ph, body=body)
+        c = compare_lift(measured_result(m, task, ph.window), m, ph)
+        model, plate = (np.asarray(c["cop_vs_tma"][k]) for k in ("measured_model_cop_m", "measured_cop_x_m"))
+        errors[body] = (c["cop_vs_tma"]["measured_model_cop_rmse_m"], float(np.mean(model - plate)))
+        assert errors[body][0] == pytest.approx(float(np.sqrt(np.mean((model - plate) ** 2))), rel=1e-9)
+    assert errors["recording"][0] < 0.02 and abs(errors["recording"][1]) < 0.01, errors
+    assert errors["scaled"][0] > 2 * errors["recording"][0], errors
+
+
 def test_static_posture_has_only_gravity_torques():
     """qd = qdd = 0 -> inverse dynamics equals the static torques (a physical invariant)."""
     m0 = millard(1)

@@ -246,3 +246,18 @@ def test_an_upload_is_stored_as_a_json_document_encoded_once(db_client, db_url):
         stored = s.execute(sa.text("SELECT data FROM measurements WHERE id = :i"), {"i": mid}).scalar_one()
     assert kind == "object" and name == "stoop 1"
     assert size == len(encoded(expected)) == len(encoded(json.loads(stored) if isinstance(stored, str) else stored))
+
+
+@pytest.mark.parametrize("char", ["\x00", "\x1b", "\x85"])
+def test_control_characters_in_task_and_sweep_names_are_refused_alike_on_both_databases(db_client, char):
+    """The same text rule as a measured lift's name (liftsim/text.py): a task's and a sweep's name
+    with a control character is a 422 naming the field, and nothing is queued."""
+    task = {**db_client.get("/api/v1/example-task").json(), "name": f"lift{char}one"}
+    r = db_client.post("/api/v1/jobs", json=task)
+    assert r.status_code == 422, r.text
+    assert r.json()["errors"][0]["field"] == "name" and f"U+{ord(char):04X}" in r.json()["errors"][0]["message"]
+    sweep = {"name": f"grid{char}", "base_task": {**task, "name": "lift"}, "grid": {"box.mass": [5, 10]}}
+    r = db_client.post("/api/v1/sweeps", json=sweep)
+    assert r.status_code == 422, r.text
+    assert r.json()["errors"][0]["field"] == "name"
+    assert db_client.get("/api/v1/jobs").json()["count"] == 0

@@ -61,7 +61,8 @@ tasks = st.fixed_dictionaries(
         "end": point,
         "duration": _f(0.3, 10),
     },
-    optional={"name": st.text(max_size=200), "subject": subjects, "objective": objectives,
+    # a valid name is any text without control characters (liftsim/text.py; C0, DEL, C1 refused)
+    optional={"name": st.text(st.characters(blacklist_categories=("Cc", "Cs")), max_size=200), "subject": subjects, "objective": objectives,
               "transcription": transcriptions, "ergonomics": ergonomics},
 )
 

@@ -33,7 +33,9 @@ import io
 import json
 from typing import Annotated, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from liftsim.text import Name, no_control
 
 FORMAT = "liftsim.measured_lift/1"
 T_MAX_S = 86_400.0  # a day: any clock a lab's recording starts from
@@ -50,16 +52,6 @@ XY = Annotated[list[Metres], Field(min_length=2, max_length=2)]  # [x, y]
 XY_N = Annotated[list[Newtons], Field(min_length=2, max_length=2)]  # [Fx, Fy]
 
 
-def _no_control(allow: str):
-    def check(text: str) -> str:
-        bad = next((c for c in text if (ord(c) < 32 or 127 <= ord(c) < 160) and c not in allow), None)
-        if bad is not None:
-            raise ValueError(f"control character U+{ord(bad):04X} is not allowed")
-        return text
-    return AfterValidator(check)
-
-
-Name = Annotated[str, Field(max_length=200), _no_control("")]
 JOINT_POINTS = ("ankle", "knee", "hip", "shoulder", "elbow", "wrist")
 FOOT_POINTS = ("heel", "toe")
 SEGMENTS = ("shank", "thigh", "trunk", "upper_arm", "forearm")
@@ -88,7 +80,7 @@ class MeasuredBox(_Strict):
 class MeasuredLift(_Strict):
     format: Literal["liftsim.measured_lift/1"] = FORMAT
     name: Name = "measured lift"
-    source: Annotated[str, Field(max_length=2000), _no_control("\t\n\r")] | None = None
+    source: Annotated[str, Field(max_length=2000), no_control("\t\n\r")] | None = None
     subject: MeasuredSubject = Field(default_factory=MeasuredSubject)
     box: MeasuredBox | None = None
     floor_y_m: Metres | None = None
@@ -99,7 +91,7 @@ class MeasuredLift(_Strict):
     box_com: list[XY] | None = None
     grf_N: list[XY_N] | None = None
     cop_x_m: list[Metres] | None = None
-    reference_series: dict[Annotated[str, Field(max_length=100), _no_control("")],
+    reference_series: dict[Annotated[str, Field(max_length=100), no_control()],
                            list[Annotated[float, Field(ge=-REFERENCE_MAX, le=REFERENCE_MAX, allow_inf_nan=False)]]] | None = None
 
     @model_validator(mode="after")

@@ -12,6 +12,7 @@ from typing import Annotated, Any, Literal, Union
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_serializer, model_validator
 
 from liftsim.model.subjects import body_for_subject
+from liftsim.text import Name
 
 DURATION_MIN_S, DURATION_MAX_S = 0.3, 10.0
 
@@ -194,7 +195,7 @@ PRESETS: dict[str, dict[str, Any]] = {
 
 
 class Task(_Strict):
-    name: Annotated[str, Field(max_length=200)] = "lift"
+    name: Name = "lift"
     preset: PresetName = Field("default", description=(
         'Which defaults fill the fields a task leaves out. "default": a 1.70 m, 65 kg person '
         '(de Leva 1996), lifting ranges of motion, limits enforced on the whole trajectory. '

@@ -27,6 +27,7 @@ from liftsim.problem.reach import check_reach as _check_reach
 from liftsim.problem.task import Task, parse_task
 from liftsim.problem.validation import validation_errors
 from liftsim.sweep.naming import point_name
+from liftsim.text import Name
 
 DEFAULT_MAX_POINTS = 200
 
@@ -108,7 +109,7 @@ class SweepSpec(BaseModel):
 
     base_task: Task
     grid: Annotated[dict[str, Annotated[Any, AfterValidator(_grid_values)]], BeforeValidator(_grid)]
-    name: Annotated[str, Field(max_length=200)] | None = None
+    name: Name | None = None
 
 
 def _check_paths(base: dict[str, Any], grid: dict[str, list[float]]) -> tuple[dict[str, list[float]], list[dict[str, str]]]:

@@ -134,7 +134,7 @@ def hold_everywhere(run, slot_solver, sol, rt, progress=None):
             break
         times = times + added
         built = slot_solver(next(n for n in SLOT_SIZES if n >= len(times)))
-        bounds = built.bounds(rt, n_active_slots=len(times))
+        bounds = built.bounds(rt, slot_times_s=times)
         sol, stats, dt = run(built, x, built.full_params(rt.P, times), bounds, progress, **_warm(sol, built))
         rounds.append({"check_times_s": list(times), "iterations": int(stats["iter_count"]),
                        "status": stats["return_status"], "success": bool(stats["success"]),

@@ -72,3 +72,18 @@ def test_smooth_clearances_match_the_exact_ones_away_from_contact():
         assert np.all(sm[nb:] <= exact[nb:] + con.COLLISION_SMOOTHING_M * np.log(3) + 1e-12)
         assert np.all(sm[nb:] >= exact[nb:] - 2 * con.ABS_SMOOTHING)
     assert len(exact) == con.N_CLEARANCES
+
+
+def test_contact_allowance_is_a_function_of_time_not_of_the_node():
+    nb = len(con.COLLISION_SEGMENTS)
+    # the paper's 10 sequences: the resting contact at t = 0 and T only, as before
+    lb = con.clearance_lower_bounds(10).reshape(10, con.N_CLEARANCES)
+    assert np.all(lb[[0, -1], nb:] == -con.CONTACT_TOL_M) and np.all(lb[1:-1] == 0) and np.all(lb[:, :nb] == 0)
+    # a fine grid's second node (t = T/27) gets two thirds of it, and the same time of a grid
+    # twice as fine gets the same bound: the box may take the seed's first interval to rise clear
+    fine, finer = (con.clearance_lower_bounds(n).reshape(n, con.N_CLEARANCES) for n in (28, 55))
+    assert fine[1, nb:] == pytest.approx(-con.CONTACT_TOL_M * 2 / 3)
+    np.testing.assert_allclose(fine[1], finer[2], atol=1e-15)
+    np.testing.assert_allclose(fine[-2], fine[1], atol=1e-15)  # and so towards t = T
+    assert np.all(fine[3:-3] == 0) and np.all(fine[:, :nb] == 0)
+    np.testing.assert_allclose(con.clearance_lower_bounds_at([0.5 / 27]), finer[1:2], atol=1e-15)

@@ -7,8 +7,10 @@ import pytest
 
 from liftsim.model.body import JOINTS
 from liftsim.problem import constraints as con
+from liftsim.problem.resolved import resolve
 from liftsim.problem.task import SEED_TASK, parse_task, task_body
-from liftsim.solve import get_solver, solve_task
+from liftsim.result import evaluate_task
+from liftsim.solve import get_solver, solve_task, structure_key
 
 
 def _task(n):
@@ -59,20 +61,62 @@ def test_grid_refinement_converges(grid):
     assert max(J.values()) - min(J.values()) < 0.01 * J[45]
     tma = {n: np.asarray(r["trajectory"]["tma"]) for n, r in grid.items()}
     assert np.abs(tma[30] - tma[45]).max() < 0.02  # m
+    # and so do the peak torques, within 1 % of each joint's limit (docs/engine.md, "Grid
+    # refinement"): the box's lift-off from its table must not depend on the node spacing
+    peaks = {n: np.array([np.abs(r["trajectory"]["joint_torques_Nm"][j]).max() for j in JOINTS]) for n, r in grid.items()}
+    lim = np.array([max(map(abs, grid[45]["model"]["joint_torque_limits_Nm"][j])) for j in JOINTS])
+    assert (np.abs(peaks[30] - peaks[45]) / lim).max() < 0.01, peaks
+
+
+def _collocation_guess(paper: dict, n: int) -> dict:
+    """The paper solution as an initial guess of the n-node collocation (a result-like dict for
+    solve_task's initial_guess): its splines' q, q̇, q̈ at the nodes, the torques by inverse
+    dynamics there and at the interval midpoints."""
+    task = _task(n)
+    rt = resolve(task)
+    spline, _ = get_solver(paper["solver"]["structure_key"])
+    x = np.asarray(paper["solver"]["x_opt"])
+    t = np.linspace(0.0, rt.duration, n)
+    q, qd, qdd = spline.dense(x, rt.P, t)
+    tau = evaluate_task(rt, q, qd, qdd)["tau"]
+    tau_mid = evaluate_task(rt, *spline.dense(x, rt.P, t[:-1] + t[1] / 2))["tau"]
+    x0 = np.r_[np.hstack([q, qd, qdd, tau]).ravel(), tau_mid.ravel()]
+    return {"solver": {"x_opt": x0.tolist(), "structure_key": structure_key(task)}}
+
+
+def _interval_mean_torques(r) -> np.ndarray:
+    """(5, 9): each joint's torque averaged over each interval between the seed's 10 time
+    sequences, from the result's dense trajectory."""
+    t = np.asarray(r["trajectory"]["t"])
+    edges = np.linspace(0.0, t[-1], 10)
+    out = np.zeros((5, 9))
+    for i, j in enumerate(JOINTS):
+        tau = np.asarray(r["trajectory"]["joint_torques_Nm"][j])
+        for k in range(9):
+            ts = np.linspace(edges[k], edges[k + 1], 41)
+            out[i, k] = np.trapezoid(np.interp(ts, t, tau), ts) / (edges[k + 1] - edges[k])
+    return out
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="collocation and paper disagree more under human_lift with surfaces; not yet diagnosed (closing note)", strict=False)
 def test_collocation_agrees_with_paper_mode(grid):
     paper = solve_task(SEED_TASK, multistart=3)
     fine = grid[30]
-
-    def peaks(r):
-        return np.array([np.abs(r["trajectory"]["joint_torques_Nm"][j]).max() for j in JOINTS])
+    # One local minimum: the collocation started from the paper's motion lands where its own IK
+    # guesses do, so what differs below is the paper's resolution, not another minimum.
+    warm = solve_task(_task(30), initial_guess=_collocation_guess(paper, 30))
+    assert warm["solver"]["initial_guess"] == "warm:x_opt"
+    assert warm["solver"]["objective"] == pytest.approx(fine["solver"]["objective"], rel=1e-6)
+    q_warm, q_fine = ([r["trajectory"]["joint_angles_deg"][j] for j in JOINTS] for r in (warm, fine))
+    assert np.abs(np.asarray(q_warm) - np.asarray(q_fine)).max() < 0.01  # deg
 
     lim = np.array([max(map(abs, paper["model"]["joint_torque_limits_Nm"][j])) for j in JOINTS])
-    # the seed's 10 samples resolve the same lift: peak torques of the legs and trunk within
-    # 10 % of each joint's limit (the arms, which barely enter the objective, are free to differ),
-    # whole-body COM path (TMA) within 3 cm
-    assert (np.abs(peaks(paper) - peaks(fine)) / lim)[:3].max() < 0.10
+    # The seed's 10 samples resolve the same lift at their own resolution: in each of the 9
+    # intervals between them, the torque averaged over the interval within 10 % of each joint's
+    # limit for the legs and trunk (the arms, which barely enter the objective, are free to
+    # differ); whole-body COM path (TMA) within 3 cm. Not the instantaneous peak: that is at
+    # lift-off, where the effort optimum pushes off in ~0.1 s, and the splines' first piece
+    # spans 0.3 s (docs/engine.md, "Grid refinement").
+    diff = np.abs(_interval_mean_torques(paper) - _interval_mean_torques(fine)) / lim[:, None]
+    assert diff[:3].max() < 0.10, diff.max(axis=1)
     assert np.abs(np.asarray(paper["trajectory"]["tma"]) - fine["trajectory"]["tma"]).max() < 0.03

@@ -181,8 +181,8 @@ def collision_margins(q, P, smoothing: float = COLLISION_SMOOTHING_M):
     and the end surface, the log-sum-exp of three axes shifted down by s·ln 3, so never
     optimistic either, with a temperature of SURFACE_SMOOTHING_M. The box rests on a surface at
     t = 0 and t = T with an exact clearance of 0, which the shifted margin puts at most
-    s·ln 3 (1.1 mm) below zero: `clearance_lower_bounds` allows that much at the first and last
-    time point only."""
+    s·ln 3 (1.1 mm) below zero: `clearance_lower_bounds_at` allows that much at t = 0 and T,
+    less and less over the first and last ninth of the lift."""
     body = param(P, "body")
     depth, height = param(P, "box")[1], param(P, "box")[2]
     pts = kin.joint_positions(q, body)
@@ -203,14 +203,29 @@ def collision_margins(q, P, smoothing: float = COLLISION_SMOOTHING_M):
 
 
 CONTACT_TOL_M = SURFACE_SMOOTHING_M * np.log(3.0)  # resting contact, smooth margin (see above)
+# The contact allowance falls linearly from CONTACT_TOL_M at t = 0 (and t = T) to 0 at this
+# fraction of the duration: the seed's first (last) interval between time sequences, T/9, so
+# the paper transcription's rows are what they were (0 from its second sequence on).
+CONTACT_WINDOW = 1.0 / 9.0
+
+
+def clearance_lower_bounds_at(s) -> np.ndarray:
+    """(len(s), N_CLEARANCES) lower bounds of the clearance rows at normalised times s = t/T: 0
+    for the box against the body; for the surfaces −CONTACT_TOL_M where the box rests (s = 0
+    and 1), rising linearly to 0 over CONTACT_WINDOW. A function of time, not of the node: had
+    only the first point the allowance, the second point would need the box 1.1 mm clear of
+    its surface (the shifted margin's bias), which on a fine grid (node 1 at t = h) takes a
+    lift-off acceleration growing as 1/h²."""
+    s = np.atleast_1d(np.asarray(s, dtype=float))
+    allowance = CONTACT_TOL_M * np.clip(1.0 - np.minimum(s, 1.0 - s) / CONTACT_WINDOW, 0.0, 1.0)
+    lb = np.zeros((len(s), N_CLEARANCES))
+    lb[:, len(COLLISION_SEGMENTS):] = -allowance[:, None]
+    return lb
 
 
 def clearance_lower_bounds(n_times: int) -> np.ndarray:
-    """Lower bounds of the clearance rows at n_times time points from t = 0 to t = T: 0, except
-    the surface rows at the first and last point, where the box rests (−CONTACT_TOL_M)."""
-    lb = np.zeros((n_times, N_CLEARANCES))
-    lb[[0, -1], len(COLLISION_SEGMENTS):] = -CONTACT_TOL_M
-    return lb.ravel()
+    """`clearance_lower_bounds_at` on n_times uniform time points from t = 0 to t = T, flat."""
+    return clearance_lower_bounds_at(np.linspace(0.0, 1.0, n_times)).ravel()
 
 
 def collision_margins_exact(q: np.ndarray, P: np.ndarray) -> np.ndarray:

@@ -148,10 +148,11 @@ class Transcription:
     def variable_bounds(self, rt) -> tuple[np.ndarray, np.ndarray]:
         raise NotImplementedError
 
-    def bounds(self, rt, n_active_slots: int = 0):
-        """(lbx, ubx, lbg, ubg) for a resolved task (problem.resolved.ResolvedTask)."""
+    def bounds(self, rt, slot_times_s=()):
+        """(lbx, ubx, lbg, ubg) for a resolved task (problem.resolved.ResolvedTask), with check
+        slots in use at `slot_times_s` (paper, limit_checks "adaptive")."""
         lbx, ubx = self.variable_bounds(rt)
-        lbg, ubg = self.constraints.bounds(rt, {"n_active_slots": n_active_slots})
+        lbg, ubg = self.constraints.bounds(rt, {"n_active_slots": len(slot_times_s), "slot_times_s": list(slot_times_s)})
         return lbx, ubx, lbg, ubg
 
     def initial_guess(self, rt):

@@ -149,6 +149,21 @@ def _slot_bound(value, free_value, rows_per_slot: int, n_slots: int):
     return bound
 
 
+def _slot_clearance_bound(margin_m: float, n_slots: int):
+    """The collision slots' lower bound: `margin_m` for the box against the body; the surface
+    rows as at a node at the slot's time (constraints.clearance_lower_bounds_at: their own
+    smoothing keeps them about 1 mm clear, no margin added); free for the slots not in use."""
+    nb = len(con.COLLISION_SEGMENTS)
+
+    def bound(rt, ctx):
+        times = np.asarray(ctx.get("slot_times_s", ()), dtype=float)
+        lb = np.full((n_slots, con.N_CLEARANCES), -np.inf)
+        lb[: len(times)] = con.clearance_lower_bounds_at(times / rt.duration)
+        lb[: len(times), :nb] = margin_m
+        return lb.ravel()
+    return bound
+
+
 class Paper(Transcription):
     """The seed's NLP (seed §3). Keyword construction: `tma_constraint` (heel ≤ TMA ≤ toe at the
     sequences), `dense_limits` (limit_checks "dense"), `n_slots` (limit_checks "adaptive")."""
@@ -198,7 +213,7 @@ class Paper(Transcription):
             g.add("torque_dense", tau_c, lambda rt, ctx: _scaled_torque_limits(rt)[0],
                   lambda rt, ctx: _scaled_torque_limits(rt)[1])
             g.add("rom_dense", QC, lambda rt, ctx: rt.rom_lo, lambda rt, ctx: rt.rom_hi)
-            g.add("collision_dense", coll_c, 0.0, np.inf)
+            g.add("collision_dense", coll_c, con.clearance_lower_bounds_at(self._s_check).ravel(), np.inf)
         if n_slots:
             # a slot sits where a limit was broken; it holds the limit with a small margin so
             # that the neighbouring samples are met too (without it the peak moves by one sample)
@@ -210,11 +225,7 @@ class Paper(Transcription):
                   _slot_bound(lambda rt: _scaled_torque_limits(rt)[1] * (1 - m_tau), np.inf, 5, n_slots))
             g.add("rom_slots", QS, _slot_bound(lambda rt: rt.rom_lo + m_q, -np.inf, 5, n_slots),
                   _slot_bound(lambda rt: rt.rom_hi - m_q, np.inf, 5, n_slots))
-            # (the surface rows' own smoothing keeps them about 1 mm clear: no margin added)
-            slot_coll = np.r_[np.full(len(con.COLLISION_SEGMENTS), m_coll),
-                              np.zeros(con.N_CLEARANCES - len(con.COLLISION_SEGMENTS))]
-            g.add("collision_slots", coll_s, _slot_bound(lambda rt: slot_coll, -np.inf, con.N_CLEARANCES, n_slots),
-                  np.inf)
+            g.add("collision_slots", coll_s, _slot_clearance_bound(m_coll, n_slots), np.inf)
         f = sum(o["cost"] for o in outs)
         name = "paper" + ("_tma" if tma_constraint else "") + ("_dense" if dense_limits else "") \
             + (f"_slots{n_slots}" if n_slots else "")

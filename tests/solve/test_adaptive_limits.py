@@ -11,8 +11,14 @@ from liftsim.problem.errors import SolveFailed
 from liftsim.problem.task import SEED_PRESET_TASK, SEED_TASK
 from liftsim.solve import solve_task
 
-# where node-only checks break limits between the sequences (tests/transcription/test_dense_limits.py)
-HEAVY = dict(copy.deepcopy(SEED_TASK), box={**SEED_TASK["box"], "mass": 35.0})
+# Where node-only checks break a limit between the sequences and "adaptive" holds it. Torque: the
+# seed lift, default settings, box 20, 24, 26, 28, 30, 32, 33, 34, 35 kg (docs/engine.md, "Limits
+# between the time sequences"): from 26 kg node-only checks leave the hip extensors over their
+# limit at t = 0.16 s, and up to 33 kg "adaptive" holds every limit; from 34 kg the node-only lift
+# already needs 0.97-1.02 of the ankle, knee and hip strength and the re-solves fail. At 32 and
+# 33 kg a torque is the only limit broken (below, the box also enters the shank): 32 kg.
+# Collision: the seed preset with a 25 kg box enters the shank between the sequences.
+HEAVY = dict(copy.deepcopy(SEED_TASK), box={**SEED_TASK["box"], "mass": 32.0})
 COLLIDING = dict(copy.deepcopy(SEED_PRESET_TASK), box={**SEED_TASK["box"], "mass": 25.0})
 
 
@@ -21,12 +27,12 @@ def _checks(task: dict, checks: str) -> dict:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("task", [HEAVY, COLLIDING], ids=["torque", "collision"])
-@pytest.mark.xfail(reason="under human_lift the chosen case no longer breaks a torque limit between nodes; the case must be re-chosen (closing note)", strict=False)
-def test_adaptive_holds_where_node_only_checks_break(task):
+@pytest.mark.parametrize("task, broken", [(HEAVY, "torque"), (COLLIDING, "collision")], ids=["torque", "collision"])
+def test_adaptive_holds_where_node_only_checks_break(task, broken):
     nodes = solve_task(_checks(task, "nodes"))
     adaptive = solve_task(_checks(task, "adaptive"))
-    assert check_dense_limits(nodes), "this task should break a limit between the sequences"
+    broken_between = check_dense_limits(nodes)
+    assert any(m.startswith(f"{broken}:") for m in broken_between), broken_between
     assert check_dense_limits(adaptive) == []
     assert check_result_constraints(adaptive) == []
     ref = adaptive["solver"]["refinement"]

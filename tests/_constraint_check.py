@@ -182,11 +182,11 @@ DENSE_TORQUE_TOL_REL = 1e-6
 
 
 def check_dense_limits(result: dict, penetration_tol_m: float = DENSE_PENETRATION_TOL_M) -> list[str]:
-    """Violations of the torque limits, the ranges of motion and the body–box collision at every
-    sample of `trajectory`, from the result JSON alone: torques as reported (which
-    check_result_constraints holds to Newton–Euler), angles, and the shank, thigh, trunk and head
-    line segments (Newton–Euler kinematics of the angles) against the box rectangle
-    `trajectory.box_corners`."""
+    """Violations of the torque limits, the ranges of motion, the body–box collision and the
+    surfaces at every sample of `trajectory`, from the result JSON alone: torques as reported
+    (which check_result_constraints holds to Newton–Euler), angles, the shank, thigh, trunk and
+    head line segments (Newton–Euler kinematics of the angles) against the box rectangle
+    `trajectory.box_corners`, and the box and every segment against the start and end surfaces."""
     out: list[str] = []
     model, traj = result["model"], result["trajectory"]
     t = np.asarray(traj["t"], dtype=float)
@@ -221,4 +221,41 @@ def check_dense_limits(result: dict, penetration_tol_m: float = DENSE_PENETRATIO
                 worst = (pen, name, t[k])
     if worst[0] > penetration_tol_m:
         out.append(f"collision: {worst[1]} enters the box by {worst[0] * 1000:.1f} mm at t = {worst[2]:.3f} s")
+    return out + _surface_breaches(result, penetration_tol_m)
+
+
+def _surface_breaches(result: dict, tol_m: float) -> list[str]:
+    """The box (`trajectory.box_corners`) and every body segment (points along the lines
+    between `trajectory.points`, the head from the shoulder along the trunk) against each
+    obstacle the task's surfaces are (liftsim.problem.surfaces: their regions only, derived
+    from the stored task; no solver): depth inside {x ≥ edge, bottom ≤ y ≤ top} beyond tol_m."""
+    from liftsim.problem.surfaces import task_surfaces
+    from liftsim.problem.task import parse_task
+
+    traj = result["trajectory"]
+    pts = {k: np.asarray(v, dtype=float) for k, v in traj["points"].items()}
+    head_len = next(b["length"] for b in result["model"]["bodies"] if b["name"] == "head")
+    phi = np.radians(np.asarray(traj["body_angle_deg"]["trunk"], dtype=float))
+    pts["head_top"] = pts["shoulder"] + head_len * np.column_stack([np.cos(phi), np.sin(phi)])
+    lam = np.linspace(0.0, 1.0, 21)[None, :, None]
+    items = {name: pts[a][:, None, :] + lam * (pts[b] - pts[a])[:, None, :]  # (n, 21, 2) along each segment
+             for name, (a, b) in {"shank": ("ankle", "knee"), "thigh": ("knee", "hip"), "trunk": ("hip", "shoulder"),
+                                  "head": ("shoulder", "head_top"), "upper_arm": ("shoulder", "elbow"),
+                                  "forearm": ("elbow", "wrist")}.items()}
+    corners = np.asarray(traj["box_corners"], dtype=float)  # (n, 4, 2)
+    t = np.asarray(traj["t"], dtype=float)
+    out = []
+    for end, s in task_surfaces(parse_task(result["task"]), result["model"]["ankle_height"]).items():
+        if not s.obstacle:
+            continue
+        # the box: its rectangle's overlap with the region, the smallest of the three depths
+        box = np.minimum.reduce([corners[:, :, 0].max(1) - s.edge_x, s.top_y - corners[:, :, 1].min(1),
+                                 corners[:, :, 1].max(1) - s.bottom_y])
+        depths = {"box": box}
+        for name, p in items.items():  # a point's depth inside the region; the segment's deepest point
+            depths[name] = np.minimum.reduce([p[..., 0] - s.edge_x, s.top_y - p[..., 1], p[..., 1] - s.bottom_y]).max(1)
+        for name, d in depths.items():
+            k = int(np.argmax(d))
+            if d[k] > tol_m:
+                out.append(f"surface: the {name} enters the {end} {s.kind} by {d[k] * 1000:.1f} mm at t = {t[k]:.3f} s")
     return out

@@ -4,6 +4,7 @@ generation (liftsim.refine), checked from the result JSON by an independent re-e
 
 import copy
 
+import numpy as np
 import pytest
 from _constraint_check import check_dense_limits, check_result_constraints
 
@@ -68,6 +69,13 @@ def test_the_dense_check_can_fail():
     moved["trajectory"]["box_corners"][k] = [[cx - 0.1, cy - 0.1], [cx + 0.1, cy - 0.1], [cx + 0.1, cy + 0.1],
                                              [cx - 0.1, cy + 0.1]]
     assert any(m.startswith("collision:") for m in check_dense_limits(moved))
+    # the box moved down into the table it started on (the start surface: top at the box's
+    # bottom at t = 0, near edge under its centre), 5 cm deep, half way through the lift
+    into = copy.deepcopy(r)
+    c0 = np.asarray(r["trajectory"]["box_corners"][0])
+    k = 60
+    into["trajectory"]["box_corners"][k] = (c0 - [0.0, 0.05]).tolist()
+    assert any(m.startswith("surface: the box enters the start table") for m in check_dense_limits(into))
 
 
 def test_task_beyond_strength_names_the_joint_and_time():

@@ -53,7 +53,6 @@ def _database():
 @schema.parametrize()
 @settings(max_examples=30, deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much, HealthCheck.function_scoped_fixture])
-@pytest.mark.xfail(reason="schemathesis finds a non-conforming answer since the grip/surfaces/postures merge; not yet diagnosed (closing note)", strict=False)
 def test_api_conforms_to_its_schema(case) -> None:
     # positive_data_acceptance is left out: the API rightly refuses some schema-valid input with
     # a documented 422 (a target out of the body's reach, a cursor it never issued), which no

@@ -221,3 +221,26 @@ def test_parser_processes_do_not_outlive_a_killed_api(tmp_path):
     for pid in left:
         os.kill(int(pid), 9)
     assert not left
+
+
+def test_parsers_started_from_a_thread_outlive_that_thread():
+    """The app starts its parsers from a warm-up thread (api/app.py, lifespan) that ends once
+    they are up, and a replaced pool comes from an executor thread: the workers must stay up
+    after the thread that started them. (A parent-death signal set in each worker fired when
+    that thread ended, so the warm-up's pool was dead on arrival and the first upload paid a
+    whole pool start inside its request: 16-19 s on a loaded machine.)"""
+    import threading
+
+    from liftsim.api import parsing
+    from liftsim.settings import Settings
+
+    settings = Settings(_env_file=None, upload_parse_workers=1, upload_parse_memory_mb=0)  # a pool of its own
+    starter = threading.Thread(target=parsing._pool, args=(settings,))
+    starter.start()
+    starter.join(300)
+    assert not starter.is_alive()
+    pool = parsing._pools[(1, 0)]
+    try:
+        assert pool.submit(parsing._ready).result(timeout=60)
+    finally:
+        parsing._discard(settings, pool)

@@ -16,12 +16,14 @@ import os
 import resource
 import signal
 import threading
+import time
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from liftsim.settings import Settings
 
+WATCH_PARENT_S = 0.5  # how often a worker checks that the API is still there
 _lock = threading.Lock()
 _pools: dict[tuple[int, int], ProcessPoolExecutor] = {}
 _slots: dict[tuple[int, asyncio.AbstractEventLoop], asyncio.Semaphore] = {}
@@ -45,16 +47,16 @@ def _vm_bytes() -> int:
 
 def _die_with(parent_pid: int) -> None:
     """A worker must not outlive the API that started it (killed, it never closes the pool's
-    pipes, which the workers also hold): Linux kills it when the parent goes (prctl(2),
-    PR_SET_PDEATHSIG)."""
-    try:
-        import ctypes
-
-        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG = 1
-    except (OSError, AttributeError):
-        pass
-    if os.getppid() != parent_pid:  # the parent went before the call above
+    pipes, which the workers also hold): a thread of the worker exits it once the API is gone
+    (the worker is then re-parented). Not PR_SET_PDEATHSIG: that signal comes when the *thread*
+    that started the worker ends (prctl(2)), and the pool is started from the warm-up thread and
+    from executor threads, which end: the warm-up's workers were killed as soon as it returned."""
+    def watch():
+        while os.getppid() == parent_pid:
+            time.sleep(WATCH_PARENT_S)
         os._exit(0)
+
+    threading.Thread(target=watch, name="watch-api", daemon=True).start()
 
 
 def _init_worker(memory_mb: int, parent_pid: int) -> None:

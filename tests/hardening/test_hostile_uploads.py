@@ -261,3 +261,26 @@ def test_control_characters_in_task_and_sweep_names_are_refused_alike_on_both_da
     assert r.status_code == 422, r.text
     assert r.json()["errors"][0]["field"] == "name"
     assert db_client.get("/api/v1/jobs").json()["count"] == 0
+
+
+def test_parsers_started_from_a_thread_outlive_that_thread():
+    """The app starts its parsers from a warm-up thread (api/app.py, lifespan) that ends once
+    they are up, and a replaced pool comes from an executor thread: the workers must stay up
+    after the thread that started them. (A parent-death signal set in each worker fired when
+    that thread ended, so the warm-up's pool was dead on arrival and the first upload paid a
+    whole pool start inside its request: 16-19 s on a loaded machine.)"""
+    import threading
+
+    from liftsim.api import parsing
+    from liftsim.settings import Settings
+
+    settings = Settings(_env_file=None, upload_parse_workers=1, upload_parse_memory_mb=0)  # a pool of its own
+    starter = threading.Thread(target=parsing._pool, args=(settings,))
+    starter.start()
+    starter.join(300)
+    assert not starter.is_alive()
+    pool = parsing._pools[(1, 0)]
+    try:
+        assert pool.submit(parsing._ready).result(timeout=60)
+    finally:
+        parsing._discard(settings, pool)

@@ -4,6 +4,7 @@ generation (liftsim.refine), checked from the result JSON by an independent re-e
 
 import copy
 
+import numpy as np
 import pytest
 from _constraint_check import check_dense_limits, check_result_constraints
 
@@ -11,8 +12,14 @@ from liftsim.problem.errors import SolveFailed
 from liftsim.problem.task import SEED_PRESET_TASK, SEED_TASK
 from liftsim.solve import solve_task
 
-# where node-only checks break limits between the sequences (tests/transcription/test_dense_limits.py)
-HEAVY = dict(copy.deepcopy(SEED_TASK), box={**SEED_TASK["box"], "mass": 35.0})
+# Where node-only checks break a limit between the sequences and "adaptive" holds it. Torque: the
+# seed lift, default settings, box 20, 24, 26, 28, 30, 32, 33, 34, 35 kg (docs/engine.md, "Limits
+# between the time sequences"): from 26 kg node-only checks leave the hip extensors over their
+# limit at t = 0.16 s, and up to 33 kg "adaptive" holds every limit; from 34 kg the node-only lift
+# already needs 0.97-1.02 of the ankle, knee and hip strength and the re-solves fail. At 32 and
+# 33 kg a torque is the only limit broken (below, the box also enters the shank): 32 kg.
+# Collision: the seed preset with a 25 kg box enters the shank between the sequences.
+HEAVY = dict(copy.deepcopy(SEED_TASK), box={**SEED_TASK["box"], "mass": 32.0})
 COLLIDING = dict(copy.deepcopy(SEED_PRESET_TASK), box={**SEED_TASK["box"], "mass": 25.0})
 
 
@@ -21,12 +28,12 @@ def _checks(task: dict, checks: str) -> dict:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("task", [HEAVY, COLLIDING], ids=["torque", "collision"])
-@pytest.mark.xfail(reason="under human_lift the chosen case no longer breaks a torque limit between nodes; the case must be re-chosen (closing note)", strict=False)
-def test_adaptive_holds_where_node_only_checks_break(task):
+@pytest.mark.parametrize("task, broken", [(HEAVY, "torque"), (COLLIDING, "collision")], ids=["torque", "collision"])
+def test_adaptive_holds_where_node_only_checks_break(task, broken):
     nodes = solve_task(_checks(task, "nodes"))
     adaptive = solve_task(_checks(task, "adaptive"))
-    assert check_dense_limits(nodes), "this task should break a limit between the sequences"
+    broken_between = check_dense_limits(nodes)
+    assert any(m.startswith(f"{broken}:") for m in broken_between), broken_between
     assert check_dense_limits(adaptive) == []
     assert check_result_constraints(adaptive) == []
     ref = adaptive["solver"]["refinement"]
@@ -62,6 +69,13 @@ def test_the_dense_check_can_fail():
     moved["trajectory"]["box_corners"][k] = [[cx - 0.1, cy - 0.1], [cx + 0.1, cy - 0.1], [cx + 0.1, cy + 0.1],
                                              [cx - 0.1, cy + 0.1]]
     assert any(m.startswith("collision:") for m in check_dense_limits(moved))
+    # the box moved down into the table it started on (the start surface: top at the box's
+    # bottom at t = 0, near edge under its centre), 5 cm deep, half way through the lift
+    into = copy.deepcopy(r)
+    c0 = np.asarray(r["trajectory"]["box_corners"][0])
+    k = 60
+    into["trajectory"]["box_corners"][k] = (c0 - [0.0, 0.05]).tolist()
+    assert any(m.startswith("surface: the box enters the start table") for m in check_dense_limits(into))
 
 
 def test_task_beyond_strength_names_the_joint_and_time():

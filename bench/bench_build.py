@@ -9,7 +9,10 @@ once: for "mapped" also the stage Functions and their derivatives). Per process,
 lift on N collocation nodes:
 - build: the Collocation constructor (NLP, derivatives, nlpsol), wall seconds;
 - cold: build + the first solve_task (IK guess, Ipopt, result assembly), wall seconds;
-- warm: Ipopt's time of a repeated solve of the same task (solver.solve_time_s), median of 5.
+- warm: Ipopt's time of a repeated solve of the same task (solver.solve_time_s), median of 5;
+- *_cpu: the same in CPU seconds of the process (time.process_time), which inflates less than
+  wall time on a shared machine; cc_s: CPU seconds of the C compiler, which runs only when the
+  stage libraries are not in the cache yet (transcription/native.py; 0 when they are).
 The load average is printed because the machine is shared (wall time inflates under load).
 """
 
@@ -31,15 +34,25 @@ def _one(n_nodes: int, flat: bool) -> dict:
     from liftsim.transcription.collocation import Collocation
 
     task = dict(copy.deepcopy(SEED_TASK), transcription={"kind": "collocation", "n_nodes": n_nodes})
-    t0 = time.perf_counter()
+    t0, c0, cc0 = time.perf_counter(), time.process_time(), _children_cpu()
     built = Collocation(n_nodes=n_nodes, flat=flat)
-    build = time.perf_counter() - t0
+    build, build_cpu, cc = time.perf_counter() - t0, time.process_time() - c0, _children_cpu() - cc0
     solve._CACHE[solve.structure_key(task)] = built
     first = solve.solve_task(task)
-    cold = time.perf_counter() - t0
-    warm = [solve.solve_task(task)["solver"]["solve_time_s"] for _ in range(5)]
-    return {"build_s": build, "cold_s": cold, "warm_s": statistics.median(warm),
+    cold, cold_cpu = time.perf_counter() - t0, time.process_time() - c0
+    warm, warm_cpu = [], []
+    for _ in range(5):
+        c1 = time.process_time()
+        warm.append(solve.solve_task(task)["solver"]["solve_time_s"])
+        warm_cpu.append(time.process_time() - c1)
+    return {"build_s": build, "build_cpu_s": build_cpu, "cc_s": cc, "cold_s": cold, "cold_cpu_s": cold_cpu,
+            "warm_s": statistics.median(warm), "warm_cpu_s": statistics.median(warm_cpu),
             "objective": first["solver"]["objective"], "iterations": first["solver"]["iterations"]}
+
+
+def _children_cpu() -> float:
+    t = os.times()
+    return t.children_user + t.children_system
 
 
 def main() -> None:
@@ -63,12 +76,14 @@ def main() -> None:
     load1 = os.getloadavg()
     print(f"\nseed lift, collocation; medians of {args.runs} fresh processes; load average "
           f"{load0[0]:.1f} before, {load1[0]:.1f} after (2 cores)")
-    print(f"{'nodes':>5} | {'build s':>17} | {'warm solve s':>17} | {'cold build+solve s':>19} | objective diff")
+    print(f"{'nodes':>5} | {'build s':>17} | {'warm solve s':>17} | {'cold build+solve s':>19} | objective diff | "
+          "mapped CPU s: build, warm, cold")
     print(f"{'':>5} | {'unrolled':>8} {'mapped':>8} | {'unrolled':>8} {'mapped':>8} | {'unrolled':>9} {'mapped':>9} |")
     for n in args.nodes:
         u, m = rows[n, "unrolled"], rows[n, "mapped"]
         print(f"{n:>5} | {u['build_s']:8.2f} {m['build_s']:8.2f} | {u['warm_s']:8.3f} {m['warm_s']:8.3f} | "
-              f"{u['cold_s']:9.2f} {m['cold_s']:9.2f} | {abs(u['objective'] - m['objective']):.1e}")
+              f"{u['cold_s']:9.2f} {m['cold_s']:9.2f} | {abs(u['objective'] - m['objective']):14.1e} | "
+              f"{m['build_cpu_s']:.2f}, {m['warm_cpu_s']:.3f}, {m['cold_cpu_s']:.2f}")
     if 40 in args.nodes and 160 in args.nodes:
         for mode in ("unrolled", "mapped"):
             print(f"{mode}: build 160 / build 40 = {rows[160, mode]['build_s'] / rows[40, mode]['build_s']:.2f}")

@@ -7,7 +7,8 @@ so they keep every structural zero), built once per process and mapped over the 
 instances (`Function.map`). The NLP's Jacobian and upper-triangular Hessian are then gathered
 from the mapped nonzeros by one constant sparse matrix (entries of neighbouring stages that
 share a variable are summed), and handed to `nlpsol` as its `jac_g`, `grad_f` and `hess_lag`.
-So a grid of any size costs the same symbolic work; only index arrays grow with it.
+So a grid of any size costs the same symbolic work; only index arrays grow with it. Where a C
+compiler is found, the stage Functions are compiled once per machine (transcription/native.py).
 
 Why not let nlpsol differentiate the mapped MX graph: its Hessian is then found by one
 forward-over-reverse sweep per colour (tens of sweeps over the whole grid per iteration),
@@ -23,6 +24,7 @@ import casadi as ca
 import numpy as np
 
 from liftsim.problem import constraints as con
+from liftsim.transcription import native
 
 
 @dataclass(frozen=True)
@@ -42,7 +44,8 @@ _BUILT: dict[tuple, dict] = {}
 
 
 def stage_functions(stage: Stage) -> dict:
-    """rows, cost, Jacobian nonzeros and Lagrangian-Hessian nonzeros of a stage, once per process."""
+    """rows, cost, Jacobian nonzeros and Lagrangian-Hessian nonzeros of a stage, once per process
+    (compiled where a C compiler is found: transcription/native.py)."""
     key = (stage.name, stage.blocks)
     if key in _BUILT:
         return _BUILT[key]
@@ -55,11 +58,14 @@ def stage_functions(stage: Stage) -> dict:
     J = ca.jacobian(r_all, w)
     H = ca.hessian(sigma * cost + ca.dot(lam, r_all), w)[0]
     n = stage.name
-    out = {"rows": ca.Function(f"{n}_rows", [w, P, c], r),
+    fns = {"rows": ca.Function(f"{n}_rows", [w, P, c], r),
            "cost": ca.Function(f"{n}_cost", [w, P, c], [cost]),
            "grad": ca.Function(f"{n}_grad", [w, P, c], [ca.densify(ca.gradient(cost, w))]),
            "jac": ca.Function(f"{n}_jac", [w, P, c], [J.nz[:]]),
-           "hess": ca.Function(f"{n}_hess", [w, P, c, sigma, lam], [H.nz[:]]),
+           "hess": ca.Function(f"{n}_hess", [w, P, c, sigma, lam], [H.nz[:]])}
+    # compiled (transcription/native.py); nlpsol differentiates the NLP's f and g once, in reverse
+    # mode, for its multiplier of p: the adjoints of rows and cost are compiled with them
+    out = {**native.compiled(n, fns, differentiable=("rows", "cost")),
            "jac_sp": J.sparsity(), "hess_sp": H.sparsity(),
            "row_block": np.concatenate([np.full(x.shape[0], i) for i, x in enumerate(r)]).astype(int),
            "row_in_block": np.concatenate([np.arange(x.shape[0]) for x in r]).astype(int),

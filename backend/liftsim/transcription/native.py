@@ -2,12 +2,12 @@
 
 CasADi evaluates an SX Function by interpreting its list of instructions. The stage derivatives
 of transcription/mapped.py, evaluated for every node at every Ipopt iteration, were most of the
-time of a 160-node collocation solve; compiled to C (after merging common subexpressions) they
-run about six times faster (docs/engine.md, "Speed"). A library is kept in CACHE_DIR under the
-hash of the Functions it was made from (their serialised expression graphs, the CasADi version
-and the compiler flags), so only the first process on a machine to meet them pays the C
-compiler, a few seconds; any change to the model or the constraints changes the hash, so a
-stale library is never loaded.
+time of a 160-node collocation solve; compiled to C (after merging common subexpressions), the
+Hessian took 16× and the Jacobian 10× less CPU time there (docs/engine.md, "Speed"). A library
+is kept in CACHE_DIR under the hash of the Functions it was made from (their serialised
+expression graphs, the CasADi version and the compiler flags), so only the first process on a
+machine to meet them pays the C compiler (~10 s of CPU for the collocation stages); any change
+to the model or the constraints changes the hash, so a stale library is never loaded.
 
 Without a C compiler (`cc`, or $CC), with LIFTSIM_COMPILE=0, or if the compiler fails, the
 Functions are returned as given (interpreted): the same results, slower. LIFTSIM_COMPILED_DIR

@@ -17,7 +17,11 @@ ENV PYTHONDONTWRITEBYTECODE=1 \
     PIP_DISABLE_PIP_VERSION_CHECK=1
 WORKDIR /app
 # Dependencies are pinned (==) in pyproject.toml; wheels exist for casadi, numpy, scipy and
-# psycopg[binary] on manylinux, so no compiler is needed.
+# psycopg[binary] on manylinux, so no compiler is needed to install them. The C compiler is
+# for the engine: where one exists, the collocation stages are compiled to C once per container
+# (backend/liftsim/transcription/native.py, ~10 s of CPU) and a fine grid solves ~3x faster;
+# without it they run interpreted, with the same results.
+RUN apt-get update && apt-get install -y --no-install-recommends gcc libc6-dev && rm -rf /var/lib/apt/lists/*
 COPY backend/ /app/backend/
 RUN pip install /app/backend
 COPY --from=frontend /src/frontend/dist /app/frontend/dist

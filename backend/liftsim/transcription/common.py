@@ -4,12 +4,15 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Any, Callable, Union
+from typing import TYPE_CHECKING, Any, Callable, Union
 
 import casadi as ca
 import numpy as np
 
 from liftsim.problem import constraints as con
+
+if TYPE_CHECKING:
+    from liftsim.transcription.local import LocalCalls
 
 IPOPT_OPTIONS: dict[str, Any] = {
     "ipopt.print_level": 0,
@@ -19,6 +22,10 @@ IPOPT_OPTIONS: dict[str, Any] = {
     "ipopt.constr_viol_tol": 1e-8,
     "ipopt.max_iter": 1000,
     "ipopt.sb": "yes",
+    # no multipliers of the parameters (nothing reads lam_p): nlpsol then neither builds nor
+    # evaluates its gradient of the Lagrangian in x and p (a build and a post-solve call saved)
+    "calc_lam_p": False,
+    "no_nlp_grad": True,
 }
 
 
@@ -133,10 +140,15 @@ class Transcription:
     n_slots: int = 0  # check slots whose times are parameters after P (paper, limit_checks "adaptive")
 
     def _compile(self, name: str, x, P, f, constraints: Constraints, extra_p=None, options: dict | None = None,
-                 t0: float = 0.0) -> None:
-        """nlpsol with the progress callback; records sizes, block slices and the build time."""
+                 t0: float = 0.0, local: LocalCalls | None = None) -> None:
+        """nlpsol with the progress callback; records sizes, block slices and the build time.
+        With `local` (transcription/local.py), f and g hold its calls' outputs and nlpsol is given
+        its derivatives."""
         g = constraints.g()
         p = P if extra_p is None else ca.vertcat(P, extra_p)
+        if local is not None:
+            f, g, derivatives = local.nlp(f, g, p)
+            options = dict(options or {}, **derivatives)
         self.constraints = constraints
         self.g_blocks = constraints.slices()
         self.nx, self.ng = x.shape[0], g.shape[0]

@@ -144,9 +144,9 @@ class MappedNLP:
                 grad_nz.append(ca.vec(fns["grad"].map(f"{stage.name}_grad_{n}", "serial", n, [1], [])(W, P, C)))
                 grad_r.append(idx.ravel(order="F"))
                 base_g += stage.n_w * n
-        jac = _assemble(ng, nx, np.concatenate(jac_r), np.concatenate(jac_c), ca.vertcat(*jac_nz), base_j, None)
+        jac = assemble(ng, nx, np.concatenate(jac_r), np.concatenate(jac_c), ca.vertcat(*jac_nz), base_j, None)
         src = np.concatenate([np.flatnonzero(k) + b for _, k, b in hess_nz])
-        hess = _assemble(nx, nx, np.concatenate(hess_r), np.concatenate(hess_c), ca.vertcat(*[h for h, _, _ in hess_nz]),
+        hess = assemble(nx, nx, np.concatenate(hess_r), np.concatenate(hess_c), ca.vertcat(*[h for h, _, _ in hess_nz]),
                          base_h, src)
         grad = ca.densify(ca.mtimes(_gather(nx, np.concatenate(grad_r)), ca.vertcat(*grad_nz)))
         return {"grad_f": ca.Function("nlp_grad_f", [x, P], [self.f, grad], ["x", "p"], ["f", "grad_f_x"]),
@@ -155,7 +155,7 @@ class MappedNLP:
                                         ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])}
 
 
-def _assemble(n_row: int, n_col: int, rows: np.ndarray, cols: np.ndarray, nz: ca.MX, n_src: int,
+def assemble(n_row: int, n_col: int, rows: np.ndarray, cols: np.ndarray, nz: ca.MX, n_src: int,
               src: np.ndarray | None) -> ca.MX:
     """The sparse matrix whose entries (rows[k], cols[k]) sum the source nonzeros nz[src[k]]
     (src: all n_src of them, in order, when None)."""

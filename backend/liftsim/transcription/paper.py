@@ -10,12 +10,14 @@ Torque limits are bounds on the torque variables, i.e. hold at the 10 sequences 
 seed); `Paper(dense_limits=True)` (task `limit_checks: "dense"`) also bounds the
 inverse-dynamics torque and q, and imposes the body–box collision, at 3 check times inside each
 interval, with the same 75 variables; `Paper(n_slots=n)` has n check slots whose times are
-parameters (limit_checks "adaptive", liftsim.refine).
+parameters (limit_checks "adaptive", liftsim.refine). The rows and cost at each time are calls of
+small SX Functions whose derivatives are taken per call (transcription/local.py).
 """
 
 from __future__ import annotations
 
 import time
+from functools import lru_cache
 
 import casadi as ca
 import numpy as np
@@ -24,6 +26,7 @@ from liftsim.model.dynamics import grip_torques, inverse_dynamics
 from liftsim.problem import constraints as con
 from liftsim.problem import objectives as obj
 from liftsim.transcription.common import Constraints, Transcription, ik_pairs_lazy, via_postures
+from liftsim.transcription.local import LocalCalls
 
 N_CONTROL = 5
 N_SEQUENCES = 10
@@ -89,24 +92,42 @@ def _unpack(x):
     return C, TAU
 
 
-NODE_OUTPUTS = ("id", "collision", "box_bottom", "wrist", "tma", "cost")
+NODE_OUTPUTS = ("id", "collision", "box_bottom", "wrist", "tma")
 
 
+@lru_cache
 def node_function(tma_constraint: bool) -> ca.Function:
-    """Everything evaluated at one time sequence, as one SX Function with named outputs (called
-    per node, so derivatives stay node-local): the ID residual (5), the collision margins (4),
-    the box bottom (1), the wrist x, y (2), [the TMA (1)] and the running cost (1)."""
+    """The rows at one time sequence, as one SX Function with named outputs (one per process,
+    called per node so that derivatives stay node-local: transcription/local.py): the ID residual
+    (5), the clearances (constraints.CLEARANCES), the box bottom (1), the wrist x, y (2)[, the
+    TMA (1)]."""
     q, qd, qdd, tau = (ca.SX.sym(n, 5) for n in ("q", "qd", "qdd", "tau"))
     P = ca.SX.sym("P", con.N_PARAMS)
-    s = ca.SX.sym("s")  # normalised time of the node
     out = {"id": con.id_residual(q, qd, qdd, tau, P),  # seed eq. (19)
            "collision": con.collision_margins(q, P),  # seed eqs. (20)-(22)
            "box_bottom": con.box_bottom(q, P),
            "wrist": con.wrist_residual(q, P, "start") + con.param(P, "start"),  # wrist position
-           "tma": con.tma(q, P) if tma_constraint else ca.SX(0, 1),
-           "cost": obj.running_cost(tau, qdd, P, q, s)}  # seed eq. (14-B), weighted and normalised
-    return ca.Function("paper_node", [q, qd, qdd, tau, P, s], [out[k] for k in NODE_OUTPUTS],
-                       ["q", "qd", "qdd", "tau", "P", "s"], list(NODE_OUTPUTS))
+           "tma": con.tma(q, P) if tma_constraint else ca.SX(0, 1)}
+    return ca.Function("paper_node", [q, qd, qdd, tau, P], [out[k] for k in NODE_OUTPUTS],
+                       ["q", "qd", "qdd", "tau", "P"], list(NODE_OUTPUTS))
+
+
+@lru_cache
+def _cost_function() -> ca.Function:
+    """The running cost at one time sequence of normalised time s (seed eq. (14-B), weighted and
+    normalised), apart from the rows so that the objective's derivatives see only it."""
+    q, qdd, tau = (ca.SX.sym(n, 5) for n in ("q", "qdd", "tau"))
+    P, s = ca.SX.sym("P", con.N_PARAMS), ca.SX.sym("s")
+    return ca.Function("paper_cost", [q, qdd, tau, P, s], [obj.running_cost(tau, qdd, P, q, s)],
+                       ["q", "qdd", "tau", "P", "s"], ["cost"])
+
+
+@lru_cache
+def _elevating_function() -> ca.Function:
+    """seed eq. (17) between two consecutive time sequences (constraints.elevating), as SX."""
+    q_prev, q_next, P = ca.SX.sym("q_prev", 5), ca.SX.sym("q_next", 5), ca.SX.sym("P", con.N_PARAMS)
+    return ca.Function("paper_elevating", [q_prev, q_next, P], [con.elevating(q_prev, q_next, P)],
+                       ["q_prev", "q_next", "P"], ["elevating"])
 
 
 def check_times_normalised(per_interval: int = CHECKS_PER_INTERVAL) -> np.ndarray:
@@ -116,9 +137,11 @@ def check_times_normalised(per_interval: int = CHECKS_PER_INTERVAL) -> np.ndarra
     return ((np.arange(N_SEQUENCES - 1)[:, None] + frac[None, :]) / (N_SEQUENCES - 1)).ravel()
 
 
+@lru_cache
 def _check_function() -> ca.Function:
     """At one check time, as SX: inverse-dynamics torque (seed eq. (19)) / torque scale and the
-    smooth collision margins (seed eqs. (20)-(22), as at the sequences), named outputs."""
+    smooth collision margins (seed eqs. (20)-(22), as at the sequences), named outputs; one per
+    process."""
     q, qd, qdd = (ca.SX.sym(n, 5) for n in ("q", "qd", "qdd"))
     P = ca.SX.sym("P", con.N_PARAMS)
     tau = con.joint_torques(q, qd, qdd, P)
@@ -126,13 +149,13 @@ def _check_function() -> ca.Function:
                        ["q", "qd", "qdd", "P"], ["torque_scaled", "collision"])
 
 
-def _limit_checks(C, T, P, basis_rows):
+def _limit_checks(local, C, T, P, basis_rows):
     """Torque-limit, ROM and collision blocks at check times given by spline-basis rows:
     `basis_rows` = (B0, B1, B2), each 5 × n (numbers or parameters)."""
     B0, B1, B2 = basis_rows
     Q, QD, QDD = C @ B0, C @ B1 / T, C @ B2 / T**2
     chk = _check_function()
-    outs = [chk(q=Q[:, j], qd=QD[:, j], qdd=QDD[:, j], P=P) for j in range(Q.shape[1])]
+    outs = [local(chk, q=Q[:, j], qd=QD[:, j], qdd=QDD[:, j], P=P) for j in range(Q.shape[1])]
     return Q, [o["torque_scaled"] for o in outs], [o["collision"] for o in outs]
 
 
@@ -175,19 +198,19 @@ class Paper(Transcription):
         t0 = time.perf_counter()
         self.n_slots = n_slots
         self._s_check = check_times_normalised() if dense_limits else None
-        x = ca.SX.sym("x", 5 * N_CONTROL + 5 * N_SEQUENCES)
-        P = ca.SX.sym("P", con.N_PARAMS)
-        S = ca.SX.sym("S", 15 * n_slots)
+        x = ca.MX.sym("x", 5 * N_CONTROL + 5 * N_SEQUENCES)
+        P = ca.MX.sym("P", con.N_PARAMS)
+        S = ca.MX.sym("S", 15 * n_slots)
         C, TAU = _unpack(x)
         T = con.param(P, "duration")
         s_nodes = np.linspace(0.0, 1.0, N_SEQUENCES)
         B0, B1, B2 = (spline_basis(s_nodes, k) for k in range(3))
-        Q = C @ ca.DM(B0.T)  # 5 x 10: column j = q(t_j)
-        QD = C @ ca.DM(B1.T) / T
-        QDD = C @ ca.DM(B2.T) / T**2
+        Q = C @ ca.sparsify(ca.DM(B0.T))  # 5 x 10: column j = q(t_j); exact zeros kept out of the sparsity
+        QD = C @ ca.sparsify(ca.DM(B1.T)) / T
+        QDD = C @ ca.sparsify(ca.DM(B2.T)) / T**2
         node = node_function(tma_constraint)
-        outs = [node(q=Q[:, j], qd=QD[:, j], qdd=QDD[:, j], tau=TAU[:, j], P=P, s=s_nodes[j])
-                for j in range(N_SEQUENCES)]
+        local = LocalCalls(x)
+        outs = [local(node, q=Q[:, j], qd=QD[:, j], qdd=QDD[:, j], tau=TAU[:, j], P=P) for j in range(N_SEQUENCES)]
         wrist = ca.horzcat(*[o["wrist"] for o in outs])
 
         g = Constraints()
@@ -195,7 +218,8 @@ class Paper(Transcription):
         g.add("wrist", ca.vertcat(wrist[:, 0] - con.param(P, "start"), wrist[:, -1] - con.param(P, "end")),
               0.0, 0.0)  # seed eq. (18)
         # seed eq. (17), relaxed above the destination height (constraints.elevating)
-        g.add("elevating", [con.elevating(Q[:, j - 1], Q[:, j], P) for j in range(1, N_SEQUENCES)], 0.0, np.inf)
+        g.add("elevating", [local(_elevating_function(), q_prev=Q[:, j - 1], q_next=Q[:, j], P=P)["elevating"]
+                            for j in range(1, N_SEQUENCES)], 0.0, np.inf)
         g.add("rom", Q, lambda rt, ctx: rt.rom_lo, lambda rt, ctx: rt.rom_hi)  # seed eq. (13)
         g.add("collision", [o["collision"] for o in outs], con.clearance_lower_bounds(N_SEQUENCES),
               np.inf)  # seed eqs. (20)-(22), and the surfaces
@@ -208,8 +232,8 @@ class Paper(Transcription):
             # within its range at each check time; τ here is an expression of the control points
             # (no torque variables), so the design vector is unchanged. Also the body–box
             # collision (seed eqs. (20)-(22)), the same smooth margin ≥ 0 as at the sequences.
-            rows = tuple(ca.DM(spline_basis(self._s_check, k).T) for k in range(3))
-            QC, tau_c, coll_c = _limit_checks(C, T, P, rows)
+            rows = tuple(ca.sparsify(ca.DM(spline_basis(self._s_check, k).T)) for k in range(3))
+            QC, tau_c, coll_c = _limit_checks(local, C, T, P, rows)
             g.add("torque_dense", tau_c, lambda rt, ctx: _scaled_torque_limits(rt)[0],
                   lambda rt, ctx: _scaled_torque_limits(rt)[1])
             g.add("rom_dense", QC, lambda rt, ctx: rt.rom_lo, lambda rt, ctx: rt.rom_hi)
@@ -218,7 +242,7 @@ class Paper(Transcription):
             # a slot sits where a limit was broken; it holds the limit with a small margin so
             # that the neighbouring samples are met too (without it the peak moves by one sample)
             Bs = ca.reshape(S, 15, n_slots)  # column j: basis rows of q, q̇, q̈ at slot j's time
-            QS, tau_s, coll_s = _limit_checks(C, T, P, (Bs[0:5, :], Bs[5:10, :], Bs[10:15, :]))
+            QS, tau_s, coll_s = _limit_checks(local, C, T, P, (Bs[0:5, :], Bs[5:10, :], Bs[10:15, :]))
             m_tau, m_q, m_coll = SLOT_MARGINS
             g.add("torque_slots", tau_s,
                   _slot_bound(lambda rt: _scaled_torque_limits(rt)[0] * (1 - m_tau), -np.inf, 5, n_slots),
@@ -226,13 +250,14 @@ class Paper(Transcription):
             g.add("rom_slots", QS, _slot_bound(lambda rt: rt.rom_lo + m_q, -np.inf, 5, n_slots),
                   _slot_bound(lambda rt: rt.rom_hi - m_q, np.inf, 5, n_slots))
             g.add("collision_slots", coll_s, _slot_clearance_bound(m_coll, n_slots), np.inf)
-        f = sum(o["cost"] for o in outs)
+        f = sum(local(_cost_function(), q=Q[:, j], qdd=QDD[:, j], tau=TAU[:, j], P=P, s=s_nodes[j])["cost"]
+                for j in range(N_SEQUENCES))
         name = "paper" + ("_tma" if tma_constraint else "") + ("_dense" if dense_limits else "") \
             + (f"_slots{n_slots}" if n_slots else "")
         self.x_blocks = {"control_points": slice(0, 5 * N_CONTROL), "tau": slice(5 * N_CONTROL, x.shape[0])}
         # re-solves from a converged solution and its multipliers (liftsim.refine)
         self._compile(name, x, P, f, g, extra_p=S if n_slots else None,
-                      options=SLOT_WARM_START_OPTIONS if n_slots else None, t0=t0)
+                      options=SLOT_WARM_START_OPTIONS if n_slots else None, t0=t0, local=local)
 
     def variable_bounds(self, rt):
         lbx = np.r_[np.tile(rt.rom_lo, N_CONTROL), np.tile(rt.torque_lo, N_SEQUENCES)]

@@ -117,14 +117,14 @@ def _warm(sol, built) -> dict:
     return {"lam_x0": np.asarray(sol["lam_x"]).ravel(), "lam_g0": lam_g}
 
 
-def hold_everywhere(run, slot_solver, sol, rt, progress=None):
-    """Constraint generation from a solution `sol` of the node-only NLP. `slot_solver(n)` gives
-    a compiled slot solver with at least n slots (one of SLOT_SIZES); `run(built, x0, p, bounds,
+def hold_everywhere(run, built, slot_solver, sol, rt, progress=None):
+    """Constraint generation from a solution `sol` of the node-only NLP `built` (same design
+    vector and spline as the slot solvers). `slot_solver(n)` gives a compiled slot solver with at
+    least n slots (one of SLOT_SIZES), built when first asked for; `run(built, x0, p, bounds,
     progress, **warm)` solves once (liftsim.solve._run). Returns (x, report, ok): the final design
     vector, what was done (with the objective at that vector), and whether every check sample meets
     every limit."""
     x, f = np.asarray(sol["x"]).ravel(), float(sol["f"])
-    built = slot_solver(SLOT_SIZES[0])
     viol = sample_violations(built, x, rt)
     times: list[float] = []
     rounds = []

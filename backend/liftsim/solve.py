@@ -72,12 +72,13 @@ def _run(built: Transcription, x0, P, bounds, progress, **warm) -> tuple[dict, d
 
 def prepare(key: str) -> None:
     """Build the solvers a task of structure `key` uses, before any job pays for them: the NLP
-    itself and, for limit_checks "adaptive", the smallest check-slot solver (liftsim.refine).
-    The larger slot solver (about 4 s to build) is built the first time a task needs more
-    check times than the smallest holds, which few tasks do."""
+    itself and, for limit_checks "adaptive", every check-slot solver (liftsim.refine; the seed
+    lift's constraint generation needs the larger one). Each is a fraction of a second to build
+    (docs/engine.md, "Speed")."""
     get_solver(key)
     if parse_structure_key(key)[3] == ("adaptive",):
-        get_solver(_slots_key(key, refine.SLOT_SIZES[0]))
+        for n_slots in refine.SLOT_SIZES:
+            get_solver(_slots_key(key, n_slots))
 
 
 def warm_guess(initial_guess: dict | None, key: str, built: Transcription) -> tuple[np.ndarray | None, str]:
@@ -151,7 +152,8 @@ def solve_guesses(built: Transcription, rt, x_warm=None, multistart: int = 1, pr
                "success": bool(stats_i["success"]), "status": stats_i["return_status"],
                "iterations": int(stats_i["iter_count"]), "refinement": None}
         if slot_solver is not None and out["success"]:  # limit_checks "adaptive" (liftsim.refine)
-            out["x"], out["refinement"], out["success"] = refine.hold_everywhere(_run, slot_solver, sol_i, rt, progress)
+            out["x"], out["refinement"], out["success"] = refine.hold_everywhere(_run, built, slot_solver, sol_i, rt,
+                                                                                 progress)
             rounds = out["refinement"]["rounds"]
             out["f"] = out["refinement"]["objective"]
             total_solve += sum(r["solve_time_s"] for r in rounds)

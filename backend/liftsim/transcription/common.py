@@ -26,6 +26,10 @@ IPOPT_OPTIONS: dict[str, Any] = {
     # evaluates its gradient of the Lagrangian in x and p (a build and a post-solve call saved)
     "calc_lam_p": False,
     "no_nlp_grad": True,
+    # no MC64 permutation and scaling of the KKT matrix in MUMPS: on the 50 random lifts of
+    # tests/solve/test_random_suite.py the same iterations and outcomes, x within 1e-11, and
+    # ~15 % less CPU (docs/engine.md, "Speed")
+    "ipopt.mumps_permuting_scaling": 0,
 }
 
 

@@ -24,7 +24,8 @@ def _loaded(*modules: str) -> list[str]:
 @pytest.mark.parametrize("modules", [
     ("liftsim.api.app",),
     ("liftsim.db.queue",),
-    ("liftsim.worker.main", "liftsim.worker.solver_process"),
+    ("liftsim.worker.main", "liftsim.worker.solver_process", "liftsim.worker.calibration"),
+    ("liftsim.calibrate.search", "liftsim.calibrate.trials", "liftsim.api.routes_calibrations"),
     ("liftsim.analysis", "liftsim.analysis.compare", "liftsim.export", "liftsim.scene", "liftsim.sweep"),
     ("liftsim.measure", "liftsim.measure.compare", "liftsim.measure.importers", "liftsim.api.routes_measurements"),
 ])

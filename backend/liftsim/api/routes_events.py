@@ -1,4 +1,5 @@
 """GET /api/v1/jobs/{id}/events: Server-Sent Events (progress and status) until the job ends.
+(`event_stream` also serves a calibration's, routes_calibrations.py: its driver job's changes.)
 
 A StreamingResponse fed by the process's one change feed (api/feed.py: a single poller for
 all open streams); every API process can serve any stream, so it scales out with the API (no
@@ -14,6 +15,7 @@ from __future__ import annotations
 import json
 import time
 import weakref
+from typing import Callable
 
 from fastapi import APIRouter, Request
 from fastapi.responses import StreamingResponse
@@ -54,7 +56,20 @@ def _sse(event: str, data: dict, event_id: int) -> bytes:
                **problem_responses(401, 404, 429)},
 )
 async def job_events(job_id: str, request: Request, owner: OwnerDep, settings: SettingsDep):
-    keys, feed, slots = request.app.state.keys, request.app.state.feed, request.app.state.stream_slots
+    keys = request.app.state.keys
+
+    def load():
+        snap = _snapshot(settings.database_url, job_id, owner, keys)
+        return None if snap is None else (job_id, snap)
+
+    return await event_stream(request, owner, settings, load, f"no job {job_id}")
+
+
+async def event_stream(request: Request, owner: str, settings, load: Callable[[], tuple[str, dict] | None],
+                       not_found: str) -> StreamingResponse:
+    """The stream of one job's changes: `load()` gives (the job id to watch, the snapshot sent as
+    the `status` event), or None when it is gone (404 `not_found` at first, the end later)."""
+    feed, slots = request.app.state.feed, request.app.state.stream_slots
     if not slots.acquire(owner):
         raise ProblemError(429, f"{slots.max_per_owner} event streams already open for this user "
                                 f"(limit {settings.max_streams_per_user})",
@@ -68,13 +83,14 @@ async def job_events(job_id: str, request: Request, owner: OwnerDep, settings: S
             slots.release(owner)
 
     try:
-        first = await run_in_threadpool(_snapshot, settings.database_url, job_id, owner, keys)
+        loaded = await run_in_threadpool(load)
     except BaseException:
         release()
         raise
-    if first is None:
+    if loaded is None:
         release()
-        raise ProblemError(404, f"no job {job_id}")
+        raise ProblemError(404, not_found)
+    job_id, first = loaded
 
     async def stream():
         sub = feed.subscribe(job_id)
@@ -109,9 +125,10 @@ async def job_events(job_id: str, request: Request, owner: OwnerDep, settings: S
                 if status == GONE[0]:  # deleted under us
                     return
                 if status != last_status:  # the full job only on a status change
-                    snap = await run_in_threadpool(_snapshot, settings.database_url, job_id, owner, keys)
-                    if snap is None:
+                    loaded = await run_in_threadpool(load)
+                    if loaded is None:
                         return
+                    snap = loaded[1]
         finally:
             sub.close()
             release()

@@ -18,7 +18,7 @@ from liftsim.api.errors import ProblemError, problem_responses, validation_probl
 from liftsim.api.schemas import JobPublic, JobsPublic, JobStatus, job_public, job_view, job_views
 from liftsim.db import queue
 from liftsim.db.engine import read_session, write_session
-from liftsim.db.models import Job, Result
+from liftsim.db.models import Job, JobKind, Result
 from liftsim.problem.errors import TaskUnreachable
 from liftsim.problem.reach import check_reach
 from liftsim.problem.task import Task
@@ -112,7 +112,7 @@ def list_jobs(
     limit: Annotated[int, Query(ge=1, le=100)] = 20,
     sweep_id: Annotated[str | None, Query(max_length=36)] = None,
 ):
-    filters = [Job.owner == owner]
+    filters = [Job.owner == owner, Job.kind == JobKind.solve]  # a calibration's jobs: /calibrations
     if status is not None:
         filters.append(Job.status == status)
     if sweep_id is not None:
@@ -139,7 +139,8 @@ def read_job(job_id: str, request: Request, owner: OwnerDep, settings: SettingsD
     with read_session(settings.database_url) as session:
         row = session.execute(
             select(Job, Result.job_id.is_not(None), Result.scene.is_not(None))
-            .outerjoin(Result, Result.job_id == Job.id).where(Job.id == job_id, Job.owner == owner)).first()
+            .outerjoin(Result, Result.job_id == Job.id)
+            .where(Job.id == job_id, Job.owner == owner, Job.kind == JobKind.solve)).first()
     if row is None:
         raise queue.JobNotFound(job_id)
     job, has_result, has_scene = row

@@ -13,57 +13,19 @@ normalised time (the result's 121 samples resampled on 101).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
 import numpy as np
 
 from liftsim import solve
-from liftsim.measure.compare import N_COMPARE, measured_angles, normalised
-from liftsim.measure.format import SEGMENTS, MeasuredLift
+from liftsim.calibrate.trials import Trial, subject_of
+from liftsim.measure.compare import N_COMPARE, normalised
+from liftsim.measure.format import SEGMENTS
 from liftsim.measure.motion import segment_angles_from_q
-from liftsim.measure.task import extract_task, lift_phase
 from liftsim.problem.resolved import resolve
 from liftsim.result import N_SAMPLES
 
-
-def subject_of(m: MeasuredLift) -> str:
-    """A subject id from what a measured lift says of its subject (the format has no id field):
-    stature, mass and sex, so the trials of one person share it; "" when it says nothing."""
-    s = m.subject
-    if s.stature_m is None and s.mass_kg is None:
-        return ""
-    return f"{s.stature_m} m, {s.mass_kg} kg, {s.sex or 'sex not given'}"
-
-
-@dataclass
-class Trial:
-    """One measured lift: its task, its measured segment angles (degrees, (101, 5)) and its
-    subject (folds leave one subject out; "" counts each trial as its own subject)."""
-
-    name: str
-    task: dict[str, Any]
-    measured_phi_deg: np.ndarray
-    subject: str = ""
-    x_warm: np.ndarray | None = field(default=None, repr=False)
-    n_solves: int = 0
-    n_cold: int = 0
-
-    @classmethod
-    def from_measurement(cls, name: str, m: MeasuredLift, subject: str | None = None,
-                         **task_overrides: Any) -> "Trial":
-        ph = lift_phase(m)
-        _, phi = measured_angles(m, ph, N_COMPARE)
-        return cls(name, extract_task(m, ph, **task_overrides), np.stack([phi[s] for s in SEGMENTS], axis=1),
-                   subject_of(m) if subject is None else subject)
-
-    def fresh(self) -> "Trial":
-        """The same trial without warm start or counters (a fold starts cold)."""
-        return Trial(self.name, self.task, self.measured_phi_deg, self.subject)
-
-    @property
-    def subject_id(self) -> str:
-        return self.subject or self.name
+__all__ = ["Prediction", "Trial", "predict", "segment_rmse_deg", "solve_trial_job", "subject_of", "trial_error"]
 
 
 class Prediction(NamedTuple):
@@ -101,3 +63,18 @@ def trial_error(trial: Trial, weights: dict[str, float]) -> dict[str, Any]:
 def segment_rmse_deg(pred_deg: np.ndarray, meas_deg: np.ndarray) -> np.ndarray:
     """Per-segment RMSE (5,), as measure.compare.series_errors."""
     return np.sqrt(np.mean((pred_deg - meas_deg) ** 2, axis=0))
+
+
+def solve_trial_job(payload: dict[str, Any]) -> dict[str, Any]:
+    """One inner solve of a calibration job (worker/calibration.py), in the solver child:
+    payload {trial (Trial.as_json), weights, x_warm (the trial's previous solution or null)} →
+    {error (trial_error's entry), x_warm (the warm start of the trial's next solve: this solve's
+    solution, or the one it was given where it failed), n_solves, n_cold}. A trial that raises is
+    reported as failed, as calibrate/pool.py reports it."""
+    trial = Trial.from_json(payload["trial"], payload["x_warm"])
+    try:
+        error = trial_error(trial, payload["weights"])
+    except Exception as exc:
+        error = {"failed": True, "status": f"{type(exc).__name__}: {exc}"}
+    return {"error": error, "x_warm": None if trial.x_warm is None else trial.x_warm.tolist(),
+            "n_solves": trial.n_solves, "n_cold": trial.n_cold}

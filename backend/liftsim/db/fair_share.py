@@ -5,6 +5,9 @@ hold up every other user's job until it has run. Instead the owners with claimab
 turns: the one with the fewest running jobs first, then the one served least recently. This
 module only builds the sub-select; the claim's UPDATE (the one place a job's status changes)
 stays a single statement, with FOR UPDATE SKIP LOCKED on PostgreSQL.
+
+A calibration's driver (jobs.kind "calibration") holds no solve of its own: it is not counted
+as a running job of its owner, whose inner solves then take their turn like any other job.
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ from sqlalchemy import and_, case, func, or_, select
 from sqlalchemy.orm import aliased
 
 from liftsim.db.models import Job
-from liftsim.db.status import JobStatus
+from liftsim.db.status import JobKind, JobStatus
 
 
 def claimable(j, now: dt.datetime):
@@ -24,16 +27,17 @@ def claimable(j, now: dt.datetime):
                and_(j.status == JobStatus.running, j.lease_expires_at < now, j.attempts < j.max_attempts))
 
 
-def next_job(now: dt.datetime, prefer_structure: str | None):
+def next_job(now: dt.datetime, prefer_structure: str | None, drivers: bool = True):
     """The sub-select of the next job's id: a fair share per owner, then the owner's oldest job.
 
     Among the owners with claimable work, first the one with the fewest running jobs (live
     leases), then the one served least recently (the latest `started_at` of any of its jobs;
     never served first), so one user's backlog cannot hold up another user's job: with one
     worker the owners alternate. Within that order the warm structure, then the oldest job.
-    Its cost grows with the number of jobs (of any status) of the owners with claimable work."""
+    Its cost grows with the number of jobs (of any status) of the owners with claimable work.
+    `drivers=False` leaves calibration drivers out (a worker driving one claims only solves)."""
     cand, hist, busy = aliased(Job), aliased(Job), aliased(Job)  # not correlated with the UPDATE's table
-    live = and_(hist.status == JobStatus.running, hist.lease_expires_at >= now)
+    live = and_(hist.status == JobStatus.running, hist.lease_expires_at >= now, hist.kind != JobKind.calibration)
     share = (select(hist.owner.label("owner"), func.sum(case((live, 1), else_=0)).label("n_running"),
                     func.max(hist.started_at).label("last_started"))
              .where(hist.owner.in_(select(busy.owner).where(claimable(busy, now))))
@@ -42,5 +46,6 @@ def next_job(now: dt.datetime, prefer_structure: str | None):
     if prefer_structure is not None:
         order.append(case((cand.structure_key == prefer_structure, 0), else_=1))
     # FOR UPDATE OF the candidate only: PostgreSQL cannot lock the rows of a grouped sub-select
-    return (select(cand.id).join(share, share.c.owner == cand.owner).where(claimable(cand, now))
+    which = [claimable(cand, now)] + ([] if drivers else [cand.kind != JobKind.calibration])
+    return (select(cand.id).join(share, share.c.owner == cand.owner).where(*which)
             .order_by(*order, cand.created_at, cand.id).limit(1).with_for_update(of=cand, skip_locked=True))

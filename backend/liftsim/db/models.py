@@ -1,4 +1,4 @@
-"""Tables: jobs, results, sweeps, measurements. Migrations in ./migrations must match these (tests/db checks)."""
+"""Tables: jobs, results, sweeps, calibrations, measurements. Migrations in ./migrations must match these (tests/db checks)."""
 
 from __future__ import annotations
 
@@ -9,9 +9,9 @@ from sqlalchemy import JSON, DateTime, Float, ForeignKey, Index, Integer, LargeB
 from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column
 from sqlalchemy.types import TypeDecorator
 
-from liftsim.db.status import TERMINAL_STATUSES, JobStatus
+from liftsim.db.status import TERMINAL_STATUSES, JobKind, JobStatus
 
-__all__ = ["TERMINAL_STATUSES", "Base", "Job", "JobStatus", "Result", "Sweep", "utcnow"]
+__all__ = ["TERMINAL_STATUSES", "Base", "Calibration", "Job", "JobKind", "JobStatus", "Result", "Sweep", "utcnow"]
 
 
 def utcnow() -> dt.datetime:
@@ -56,6 +56,19 @@ class Sweep(Base):
     created_at: Mapped[dt.datetime] = mapped_column(DateTime, default=utcnow)
 
 
+class Calibration(Base):
+    """A calibration of the objective's weights to measured lifts: its request (`spec`). Its
+    state, progress and result are those of its driver job (jobs.kind "calibration"), whose
+    inner solves are jobs of kind "calibration_trial"; both carry its id (db/calibrations.py)."""
+
+    __tablename__ = "calibrations"
+
+    id: Mapped[str] = mapped_column(String(36), primary_key=True)
+    owner: Mapped[str] = mapped_column(String(100), index=True)
+    spec: Mapped[Any] = mapped_column(JSON)
+    created_at: Mapped[dt.datetime] = mapped_column(DateTime, default=utcnow)
+
+
 class Job(Base):
     __tablename__ = "jobs"
     __table_args__ = (
@@ -81,6 +94,9 @@ class Job(Base):
     started_at: Mapped[dt.datetime | None] = mapped_column(DateTime, nullable=True)
     finished_at: Mapped[dt.datetime | None] = mapped_column(DateTime, nullable=True)
     sweep_id: Mapped[str | None] = mapped_column(ForeignKey("sweeps.id", ondelete="SET NULL"), nullable=True, index=True)
+    kind: Mapped[str] = mapped_column(String(24), default=JobKind.solve, server_default=JobKind.solve.value)  # a JobKind
+    calibration_id: Mapped[str | None] = mapped_column(ForeignKey("calibrations.id", ondelete="SET NULL"), nullable=True,
+                                                       index=True)
 
 
 class Result(Base):

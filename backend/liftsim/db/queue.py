@@ -6,6 +6,9 @@
     cancel: queued|running ──▶ cancelled   (a running worker notices at its next heartbeat)
     delete: any status ──▶ no row            (likewise; its result and scene go with it)
 
+A job's `kind` (db/status.py JobKind) says what it runs: a task's solve, a calibration's driver
+or one inner solve of a calibration (db/calibrations.py); all of them go through these states.
+
 Which job a claim takes is db/fair_share.py's (owners take turns). Claims are one statement: ``UPDATE jobs SET ... WHERE id = (SELECT id ... LIMIT 1 FOR UPDATE
 SKIP LOCKED) RETURNING ...`` on PostgreSQL; the same statement inside ``BEGIN IMMEDIATE`` on
 SQLite (the writer lock makes it atomic). ``attempts`` is incremented by every claim and is
@@ -29,8 +32,8 @@ from sqlalchemy.orm import Session
 
 from liftsim.db.fair_share import next_job
 from liftsim.db.models import Job, Result, utcnow
-from liftsim.db.status import ACTIVE_STATUSES, TERMINAL_STATUSES, JobStatus
-from liftsim.problem.structure import structure_key
+from liftsim.db.status import ACTIVE_STATUSES, TERMINAL_STATUSES, JobKind, JobStatus
+from liftsim.problem.structure import structure_key as task_structure_key
 
 
 class JobNotFound(LookupError):
@@ -63,6 +66,7 @@ class Claim:
     token: int  # == jobs.attempts at claim time
     task: dict[str, Any]
     structure_key: str
+    kind: str = JobKind.solve
 
 
 def canonical_json(value: Any) -> str:
@@ -110,8 +114,12 @@ def enqueue(
     idempotency_key: str | None = None,
     max_attempts: int = 3,
     max_queued: int | None = None,
+    kind: str = JobKind.solve,
+    calibration_id: str | None = None,
+    structure_key: str | None = None,
 ) -> tuple[Job, bool]:
-    """Insert a queued job for an already normalised `task`. Returns (job, created).
+    """Insert a queued job for an already normalised `task` (or, for another `kind`, its
+    payload, with the `structure_key` of the solver it needs). Returns (job, created).
 
     With an `idempotency_key` already used by `owner`: the same task returns the existing job
     (created=False); another task raises IdempotencyConflict. With `max_queued`, a new job
@@ -131,12 +139,14 @@ def enqueue(
         status=JobStatus.queued,
         task=task,
         task_hash=task_hash(task),
-        structure_key=structure_key(task),
+        structure_key=task_structure_key(task) if structure_key is None else structure_key,
         idempotency_key=idempotency_key,
         attempts=0,
         max_attempts=max_attempts,
         created_at=utcnow(),
         sweep_id=sweep_id,
+        kind=kind,
+        calibration_id=calibration_id,
     )
     session.add(job)
     session.flush()
@@ -144,8 +154,9 @@ def enqueue(
 
 
 def get_job(session: Session, job_id: str, owner: str | None = None) -> Job:
-    """The job, or JobNotFound (also when it belongs to another owner)."""
-    stmt = select(Job).where(Job.id == job_id)
+    """The task solve, or JobNotFound (also when it belongs to another owner; a calibration's
+    jobs are read through db/calibrations.py)."""
+    stmt = select(Job).where(Job.id == job_id, Job.kind == JobKind.solve)
     if owner is not None:
         stmt = stmt.where(Job.owner == owner)
     job = session.scalar(stmt)
@@ -161,8 +172,10 @@ def get_result(session: Session, job_id: str) -> Result | None:
 # ---------------------------------------------------------------- worker side
 
 
-def claim(session: Session, worker_id: str, lease_seconds: float, prefer_structure: str | None = None) -> Claim | None:
+def claim(session: Session, worker_id: str, lease_seconds: float, prefer_structure: str | None = None,
+          drivers: bool = True) -> Claim | None:
     """Take the next claimable job (db/fair_share.py: a fair share per owner) in one statement.
+    `drivers=False`: no calibration driver (a worker that drives one claims only solves).
 
     Expired leases without attempts left are failed first. The caller commits at once."""
     now = utcnow()
@@ -178,7 +191,7 @@ def claim(session: Session, worker_id: str, lease_seconds: float, prefer_structu
         )
         .execution_options(synchronize_session=False)
     )
-    pick = next_job(now, prefer_structure)
+    pick = next_job(now, prefer_structure, drivers)
     row = session.execute(
         update(Job)
         .where(Job.id == pick.scalar_subquery())
@@ -191,12 +204,12 @@ def claim(session: Session, worker_id: str, lease_seconds: float, prefer_structu
             started_at=func.coalesce(Job.started_at, case((Job.created_at > now, Job.created_at), else_=now)),
             progress=None,
         )
-        .returning(Job.id, Job.attempts, Job.task, Job.structure_key)
+        .returning(Job.id, Job.attempts, Job.task, Job.structure_key, Job.kind)
         .execution_options(synchronize_session=False)
     ).first()
     if row is None:
         return None
-    return Claim(job_id=row[0], token=row[1], task=row[2], structure_key=row[3])
+    return Claim(job_id=row[0], token=row[1], task=row[2], structure_key=row[3], kind=row[4])
 
 
 def _fenced(job_id: str, token: int):
@@ -268,6 +281,18 @@ def release(session: Session, job_id: str, token: int, reason: str = "handed bac
 # ---------------------------------------------------------------- user side
 
 
+def cancel_calibration(session: Session, calibration_id: str) -> int:
+    """Cancel every queued or running job of a calibration (its driver and its inner solves);
+    running ones stop at their next heartbeat. Returns how many were cancelled."""
+    res = session.execute(
+        update(Job)
+        .where(Job.calibration_id == calibration_id, Job.status.in_(ACTIVE_STATUSES))
+        .values(status=JobStatus.cancelled, finished_at=utcnow(), lease_owner=None, lease_expires_at=None, error="cancelled by user")
+        .execution_options(synchronize_session=False)
+    )
+    return res.rowcount
+
+
 def cancel(session: Session, job_id: str, owner: str | None = None) -> Job:
     """Cancel a queued or running job; JobFinished if it already ended, JobNotFound if unknown."""
     job = get_job(session, job_id, owner)
@@ -285,15 +310,19 @@ def cancel(session: Session, job_id: str, owner: str | None = None) -> Job:
     return job
 
 
-def delete_jobs(session: Session, owner: str, *, job_ids: list[str] | None = None, sweep_id: str | None = None) -> int:
-    """Remove `owner`'s jobs (by id, or every job of a sweep) with their results and scenes;
+def delete_jobs(session: Session, owner: str, *, job_ids: list[str] | None = None, sweep_id: str | None = None,
+                calibration_id: str | None = None) -> int:
+    """Remove `owner`'s jobs (by id, or every job of a sweep or of a calibration) with their results and scenes;
     returns how many jobs went. A running job goes too, without being cancelled first: its
     worker's next fenced write (the heartbeat) matches no row, so it stops the solve, and no
     result it computes can be stored (`complete` updates no row, so inserts none)."""
-    if (job_ids is None) == (sweep_id is None):
-        raise ValueError("give job_ids or sweep_id")
+    if sum(x is not None for x in (job_ids, sweep_id, calibration_id)) != 1:
+        raise ValueError("give one of job_ids, sweep_id, calibration_id")
     jobs = select(Job.id).where(Job.owner == owner)
-    jobs = jobs.where(Job.id.in_(job_ids)) if job_ids is not None else jobs.where(Job.sweep_id == sweep_id)
+    if job_ids is not None:
+        jobs = jobs.where(Job.id.in_(job_ids), Job.kind == JobKind.solve)
+    else:
+        jobs = jobs.where(Job.sweep_id == sweep_id) if sweep_id is not None else jobs.where(Job.calibration_id == calibration_id)
     ids = list(session.scalars(jobs))
     if not ids:
         return 0

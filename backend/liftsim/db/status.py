@@ -18,3 +18,12 @@ class JobStatus(StrEnum):
 
 TERMINAL_STATUSES = frozenset({JobStatus.succeeded, JobStatus.failed, JobStatus.cancelled})
 ACTIVE_STATUSES = frozenset({JobStatus.queued, JobStatus.running})
+
+
+class JobKind(StrEnum):
+    """What a job runs: a task's solve; a calibration's driver (the Nelder–Mead loop, in the
+    worker's own process: worker/calibration.py); one inner solve of a calibration."""
+
+    solve = "solve"
+    calibration = "calibration"
+    calibration_trial = "calibration_trial"

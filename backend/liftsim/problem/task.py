@@ -109,6 +109,9 @@ class ExplicitSubject(_Strict):
 Subject = Union[Literal["seed"], ScaledSubject, ExplicitSubject]
 
 ObjectiveName = Literal["human_lift", "ankle_torque", "dynamic_effort", "tma_constraint", "calibrated"]
+# the library's terms (problem/objectives.py TERMS; tests/problem check that both name the same)
+ObjectiveTerm = Literal["ankle_torque", "dynamic_effort", "joint_acceleration", "neutral_posture", "joint_limits",
+                        "placement_posture", "low_back"]
 
 
 class WeightedObjective(_Strict):
@@ -118,9 +121,7 @@ class WeightedObjective(_Strict):
 
     # Only the ratio of the weights changes the optimum; above 1e3 the objective's gradient
     # dwarfs the constraints' in Ipopt's scaled tolerances (docs/api.md, "Task bounds").
-    weights: dict[Literal["ankle_torque", "dynamic_effort", "joint_acceleration", "neutral_posture", "joint_limits",
-                          "placement_posture", "low_back"],
-                  Annotated[float, Field(ge=0, le=1e3, allow_inf_nan=False)]]
+    weights: dict[ObjectiveTerm, Annotated[float, Field(ge=0, le=1e3, allow_inf_nan=False)]]
 
     @field_validator("weights")
     @classmethod

@@ -109,7 +109,9 @@ def child_main(conn, solve_function: str, parent_pid: int, warm_structure: str |
             return
         if isinstance(msg, Stop):
             return
-        if isinstance(msg, Solve):
+        if isinstance(msg, Solve) and msg.kind == "calibration_trial":
+            _inner_solve(conn, msg.job_id, msg.task)
+        elif isinstance(msg, Solve):
             _solve_one(conn, solve, msg.job_id, msg.task)
 
 
@@ -124,6 +126,20 @@ def failure_reason(exc: Exception, task: dict | None = None) -> str:
         reason = exc.reason or str(exc) or type(exc).__name__
         return reason if reason.startswith("solver failed") else f"solver failed: {reason}"
     return f"solver error {type(exc).__name__}: {str(exc) or type(exc).__name__}"
+
+
+def _inner_solve(conn, job_id: str, payload: dict) -> None:
+    """One inner solve of a calibration (calibrate/inner.py solve_trial_job): a failed solve is
+    part of its result (the fit counts it), so only a broken payload fails the job."""
+    from liftsim.calibrate.inner import solve_trial_job  # the engine: in the child only
+
+    try:
+        out = solve_trial_job(payload)
+    except Exception as exc:
+        traceback.print_exc()
+        conn.send(Failed(job_id, failure_reason(exc)))
+        return
+    conn.send(Solved(job_id, to_json(out), scene_follows=False))
 
 
 def _solve_one(conn, solve: Callable[..., dict], job_id: str, task: dict) -> None:

@@ -6,6 +6,8 @@ job runs the loop wakes at least every 0.2 s to: relay throttled progress, renew
 and enforce the wall-time limit (kill and restart the child, job failed with the reason).
 SIGTERM/SIGINT: stop claiming; finish the current job within shutdown_grace_s, else hand it
 back to the queue (a second signal hands it back at once).
+A calibration's driver (jobs.kind "calibration") runs in this process, not the child:
+worker/calibration.py; while it waits for its inner solves this worker solves jobs itself.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ import uuid
 
 from liftsim.db import queue
 from liftsim.db.engine import write_session
-from liftsim.db.status import JobStatus
+from liftsim.db.status import JobKind, JobStatus
 from liftsim.settings import Settings
 from liftsim.worker.messages import Failed, JobMessage, Progress, Scene, Solve, Solved
 from liftsim.worker.solver_process import ChildDied, SolverProcess
@@ -38,6 +40,7 @@ class Worker:
         self.stop_requested_at: float | None = None
         self.abort = False
         self.jobs_done = 0
+        self.on_tick = None  # called on every turn of run_job's loop (a driving calibration heartbeats)
 
     # ------------------------------------------------------------ lifecycle
     def _on_signal(self, signum, _frame) -> None:
@@ -65,7 +68,7 @@ class Worker:
                 if claim is None:
                     self._sleep(self.settings.poll_seconds)
                     continue
-                self.run_job(claim)
+                self.run_claim(claim)
                 self.jobs_done += 1
         finally:
             self.child.stop()
@@ -91,15 +94,22 @@ class Worker:
                 time.sleep(delay)
                 delay = min(delay * 2, 2.0)
 
-    def _claim(self) -> queue.Claim | None:
+    def _claim(self, drivers: bool = True) -> queue.Claim | None:
         prefer = self.child.warm_structure if self.child.alive else None
         try:
-            return self._db(queue.claim, self.worker_id, self.settings.lease_seconds, prefer, attempts=1)
+            return self._db(queue.claim, self.worker_id, self.settings.lease_seconds, prefer, drivers, attempts=1)
         except Exception as exc:
             log.warning("worker %s: claim failed (%s); will retry", self.worker_id, exc)
             return None
 
     # ------------------------------------------------------------ one job
+    def run_claim(self, claim: queue.Claim) -> str:
+        if claim.kind == JobKind.calibration:
+            from liftsim.worker.calibration import CalibrationDriver
+
+            return CalibrationDriver(self, claim).run()
+        return self.run_job(claim)
+
     def run_job(self, claim: queue.Claim) -> str:
         """Solve one claimed job; returns what happened (for logs/tests)."""
         s = self.settings
@@ -107,7 +117,7 @@ class Worker:
         log.info("worker %s: job %s attempt %d", self.worker_id, job, token)
         try:
             self.child.ensure_started()
-            self.child.send(Solve(job, claim.task))
+            self.child.send(Solve(job, claim.task, claim.kind))
         except ChildDied as exc:
             return self._finish_fail(job, token, str(exc), retry=True)
         t0 = time.monotonic()
@@ -117,6 +127,8 @@ class Worker:
         result_json = None
         scene_deadline = None
         while True:
+            if self.on_tick is not None:
+                self.on_tick()
             now = time.monotonic()
             if self.abort or (self.stop_requested_at is not None and now - self.stop_requested_at > s.shutdown_grace_s):
                 self.child.kill()
@@ -146,6 +158,8 @@ class Worker:
                 elif isinstance(msg, Solved):
                     result_json = msg.result_json
                     self.child.warm_structure = claim.structure_key
+                    if not msg.scene_follows:
+                        return self._finish_ok(job, token, result_json, None)
                     scene_deadline = time.monotonic() + SCENE_TIMEOUT_S
                     log.info("worker %s: job %s solved in %.2f s", self.worker_id, job, time.monotonic() - t0)
                 elif isinstance(msg, Scene):

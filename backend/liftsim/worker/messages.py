@@ -1,7 +1,8 @@
 """The messages between a worker and its solver child (over a multiprocessing Pipe, pickled).
 
 Parent → child: `Solve`, `Stop`. Child → parent: `Ready` once (after the warm-up), then per job
-any number of `Progress`, and either `Failed`, or `Solved` followed by `Scene`.
+any number of `Progress`, and either `Failed`, or `Solved` followed by `Scene` (a calibration's
+inner solve has no scene: its `Solved` says so).
 """
 
 from __future__ import annotations
@@ -13,7 +14,8 @@ from typing import Any
 @dataclass(frozen=True)
 class Solve:
     job_id: str
-    task: dict[str, Any]
+    task: dict[str, Any]  # a task; for kind "calibration_trial" the inner solve's payload (db/calibrations.py)
+    kind: str = "solve"  # a db.status.JobKind
 
 
 @dataclass(frozen=True)
@@ -36,6 +38,7 @@ class Progress:
 class Solved:
     job_id: str
     result_json: str  # the result as JSON text (non-finite floats -> null)
+    scene_follows: bool = True
 
 
 @dataclass(frozen=True)

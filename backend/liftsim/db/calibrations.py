@@ -33,7 +33,7 @@ def create(session: Session, owner: str, spec: dict[str, Any], max_attempts: int
     session.add(cal)
     session.flush()
     driver, _ = queue.enqueue(session, {**spec, "calibration_id": cal.id}, owner, kind=JobKind.calibration,
-                              calibration_id=cal.id, structure_key=JobKind.calibration.value, max_attempts=max_attempts)
+                              calibration_id=cal.id, solver_structure=JobKind.calibration.value, max_attempts=max_attempts)
     return cal, driver
 
 
@@ -97,7 +97,7 @@ def inner_jobs(session: Session, calibration_id: str, owner: str, payloads: list
     for payload, h, key in zip(payloads, hashes, structure_keys):
         if h not in made:
             job, _ = queue.enqueue(session, payload, owner, kind=JobKind.calibration_trial,
-                                   calibration_id=calibration_id, structure_key=key, max_attempts=max_attempts)
+                                   calibration_id=calibration_id, solver_structure=key, max_attempts=max_attempts)
             made[h] = job.id
         ids.append(made[h])
     return ids

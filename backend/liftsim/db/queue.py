@@ -33,7 +33,7 @@ from sqlalchemy.orm import Session
 from liftsim.db.fair_share import next_job
 from liftsim.db.models import Job, Result, utcnow
 from liftsim.db.status import ACTIVE_STATUSES, TERMINAL_STATUSES, JobKind, JobStatus
-from liftsim.problem.structure import structure_key as task_structure_key
+from liftsim.problem.structure import structure_key
 
 
 class JobNotFound(LookupError):
@@ -116,10 +116,10 @@ def enqueue(
     max_queued: int | None = None,
     kind: str = JobKind.solve,
     calibration_id: str | None = None,
-    structure_key: str | None = None,
+    solver_structure: str | None = None,
 ) -> tuple[Job, bool]:
     """Insert a queued job for an already normalised `task` (or, for another `kind`, its
-    payload, with the `structure_key` of the solver it needs). Returns (job, created).
+    payload, with the structure key of the solver it needs: `solver_structure`). Returns (job, created).
 
     With an `idempotency_key` already used by `owner`: the same task returns the existing job
     (created=False); another task raises IdempotencyConflict. With `max_queued`, a new job
@@ -139,7 +139,7 @@ def enqueue(
         status=JobStatus.queued,
         task=task,
         task_hash=task_hash(task),
-        structure_key=task_structure_key(task) if structure_key is None else structure_key,
+        structure_key=structure_key(task) if solver_structure is None else solver_structure,
         idempotency_key=idempotency_key,
         attempts=0,
         max_attempts=max_attempts,

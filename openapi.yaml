@@ -1444,6 +1444,247 @@ paths:
         '422':
           description: Unprocessable Content (errors[] names each bad field)
           content: *id001
+  /api/v1/calibrations:
+    post:
+      tags:
+      - calibrations
+      summary: Calibrate the objective's weights to your measurements (a job on the worker pool)
+      operationId: create_calibration_api_v1_calibrations_post
+      security:
+      - APIKeyHeader: []
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/CalibrationCreate'
+      responses:
+        '202':
+          description: queued; Location names the calibration
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/CalibrationPublic'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          description: Content Too Large
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Content (errors[] names each bad field)
+          content: *id001
+        '429':
+          description: Too Many Requests
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+    get:
+      tags:
+      - calibrations
+      summary: Your calibrations, newest first (no results)
+      operationId: list_calibrations_api_v1_calibrations_get
+      security:
+      - APIKeyHeader: []
+      parameters:
+      - name: limit
+        in: query
+        required: false
+        schema:
+          type: integer
+          maximum: 100
+          minimum: 1
+          default: 20
+          title: Limit
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/CalibrationsPublic'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Content (errors[] names each bad field)
+          content: *id001
+  /api/v1/calibrations/{calibration_id}:
+    get:
+      tags:
+      - calibrations
+      summary: A calibration's status, progress and (once done) its result
+      operationId: read_calibration_api_v1_calibrations__calibration_id__get
+      security:
+      - APIKeyHeader: []
+      parameters:
+      - name: calibration_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Calibration Id
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/CalibrationPublic'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Content (errors[] names each bad field)
+          content: *id001
+    delete:
+      tags:
+      - calibrations
+      summary: Delete a calibration with its jobs (a running one is stopped)
+      operationId: delete_calibration_api_v1_calibrations__calibration_id__delete
+      security:
+      - APIKeyHeader: []
+      parameters:
+      - name: calibration_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Calibration Id
+      responses:
+        '204':
+          description: deleted
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Content (errors[] names each bad field)
+          content: *id001
+  /api/v1/calibrations/{calibration_id}/cancel:
+    post:
+      tags:
+      - calibrations
+      summary: Cancel a queued or running calibration (its queued inner solves too)
+      operationId: cancel_calibration_api_v1_calibrations__calibration_id__cancel_post
+      security:
+      - APIKeyHeader: []
+      parameters:
+      - name: calibration_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Calibration Id
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/CalibrationPublic'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '409':
+          description: Conflict
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Content (errors[] names each bad field)
+          content: *id001
+        '413':
+          description: Content Too Large (max_body_bytes)
+          content: *id001
+  /api/v1/calibrations/{calibration_id}/events:
+    get:
+      tags:
+      - calibrations
+      summary: Live progress and status as Server-Sent Events
+      operationId: calibration_events_api_v1_calibrations__calibration_id__events_get
+      security:
+      - APIKeyHeader: []
+      parameters:
+      - name: calibration_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Calibration Id
+      responses:
+        '200':
+          description: text/event-stream of `status` (the calibration, as GET) and `progress` events
+          content:
+            application/json:
+              schema: {}
+            text/event-stream:
+              schema:
+                type: string
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: Not Found
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '429':
+          description: Too Many Requests
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unprocessable Content (errors[] names each bad field)
+          content: *id001
 components:
   schemas:
     Analysis:
@@ -1596,6 +1837,184 @@ components:
       - height
       - mass
       title: Box
+    CalibrationCreate:
+      properties:
+        measurement_ids:
+          items:
+            type: string
+            maxLength: 36
+          type: array
+          maxItems: 50
+          minItems: 1
+          title: Measurement Ids
+          description: 'your measurements, one trial each (its task: extract_task)'
+        free:
+          items:
+            type: string
+            enum:
+            - ankle_torque
+            - dynamic_effort
+            - joint_acceleration
+            - neutral_posture
+            - joint_limits
+            - placement_posture
+            - low_back
+          type: array
+          minItems: 1
+          title: Free
+          description: the terms whose log10-weights are fitted
+          default:
+          - ankle_torque
+          - joint_acceleration
+          - neutral_posture
+        fixed:
+          additionalProperties:
+            type: number
+            maximum: 1000.0
+            exclusiveMinimum: 0.0
+          propertyNames:
+            enum:
+            - ankle_torque
+            - dynamic_effort
+            - joint_acceleration
+            - neutral_posture
+            - joint_limits
+            - placement_posture
+            - low_back
+          type: object
+          title: Fixed
+          description: the terms held at these weights
+          default:
+            dynamic_effort: 1.0
+        start_log10:
+          additionalProperties:
+            type: number
+            maximum: 10.0
+            minimum: -10.0
+          propertyNames:
+            enum:
+            - ankle_torque
+            - dynamic_effort
+            - joint_acceleration
+            - neutral_posture
+            - joint_limits
+            - placement_posture
+            - low_back
+          type: object
+          title: Start Log10
+          description: 'log10 start of free terms (default {''ankle_torque'': 1.0, ''joint_acceleration'':
+            -3.0, ''neutral_posture'': -3.0}; a free term not there needs one)'
+          default: {}
+        max_evals:
+          type: integer
+          maximum: 500.0
+          minimum: 1.0
+          title: Max Evals
+          description: 'loss evaluations of the fit (each: one solve per trial)'
+          default: 40
+        folds:
+          type: boolean
+          title: Folds
+          description: 'also cross-validate: leave one subject out (one trial out where all trials are
+            of one subject), each fold fitted from cold'
+          default: false
+        name:
+          anyOf:
+          - type: string
+            maxLength: 200
+          - type: 'null'
+          title: Name
+      additionalProperties: false
+      type: object
+      required:
+      - measurement_ids
+      title: CalibrationCreate
+      description: What to fit (liftsim.calibrate.calibrate's arguments; docs/measurements.md, "Calibration").
+    CalibrationPublic:
+      properties:
+        id:
+          type: string
+          title: Id
+        name:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Name
+        status:
+          $ref: '#/components/schemas/JobStatus'
+          description: its driver job's status
+        progress:
+          anyOf:
+          - additionalProperties: true
+            type: object
+          - type: 'null'
+          title: Progress
+          description: 'after every evaluation: phase, evaluations_done / evaluations_max, loss_deg, best_loss_deg
+            and best_weights (of the phase), failed trials, elapsed_s, eta_s'
+        error:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Error
+        created_at:
+          type: string
+          title: Created At
+        started_at:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Started At
+        finished_at:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Finished At
+        attempts:
+          type: integer
+          title: Attempts
+          description: 'claims of its driver (more than 1: taken up again after a worker was lost)'
+        spec:
+          additionalProperties: true
+          type: object
+          title: Spec
+          description: the request, with each trial's name
+        result:
+          anyOf:
+          - additionalProperties: true
+            type: object
+          - type: 'null'
+          title: Result
+          description: 'once succeeded: fit (weights, log10_weights, loss_deg, history, errors_at_best,
+            failures with failed_at_best by name, inner_solves), folds (null without), trials'
+        links:
+          additionalProperties:
+            type: string
+          type: object
+          title: Links
+      type: object
+      required:
+      - id
+      - status
+      - created_at
+      - attempts
+      - spec
+      - links
+      title: CalibrationPublic
+    CalibrationsPublic:
+      properties:
+        data:
+          items:
+            $ref: '#/components/schemas/CalibrationPublic'
+          type: array
+          title: Data
+        count:
+          type: integer
+          title: Count
+      type: object
+      required:
+      - data
+      - count
+      title: CalibrationsPublic
     CollocationTranscription:
       properties:
         kind:

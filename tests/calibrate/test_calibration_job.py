@@ -16,6 +16,7 @@ import sys
 import typing
 from pathlib import Path
 
+import httpx
 import numpy as np
 import pytest
 import sqlalchemy as sa
@@ -180,7 +181,8 @@ def test_a_killed_drivers_calibration_is_taken_up_again(db_url, serial):
     from _live import live_service, wait_until
     from _procs import jobs, lease_pid
 
-    with live_service(db_url, n_workers=2, env={"LIFTSIM_WARM_UP": "false"}) as svc, svc.client() as c:
+    env = {"LIFTSIM_WARM_UP": "false", "LIFTSIM_LEASE_SECONDS": "8", "LIFTSIM_HEARTBEAT_SECONDS": "0.5"}
+    with live_service(db_url, n_workers=2, env=env) as svc, httpx.Client(base_url=svc.base_url, timeout=120) as c:
         ids = [_upload(c, 1), _upload(c, 2)]
         cal = c.post("/api/v1/calibrations", json={"measurement_ids": ids, "max_evals": MAX_EVALS}).json()
 
@@ -193,8 +195,9 @@ def test_a_killed_drivers_calibration_is_taken_up_again(db_url, serial):
         svc.kill_worker(index, signal.SIGKILL)
         body = wait_until(lambda: (b := c.get(cal["links"]["self"]).json())["status"] != "running" and b,
                           timeout_s=600, message="the calibration's end")
+        logs = svc.logs()
     assert body["status"] == "succeeded", body
-    assert body["attempts"] == 2  # the driver was claimed again
+    assert body["attempts"] == 2, logs  # the driver was claimed again, once
     _assert_same_fit(body["result"]["fit"], serial)
     engine = sa.create_engine(db_url)
     with engine.connect() as conn:

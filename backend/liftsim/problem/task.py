@@ -109,7 +109,7 @@ class ExplicitSubject(_Strict):
 Subject = Union[Literal["seed"], ScaledSubject, ExplicitSubject]
 
 ObjectiveName = Literal["human_lift", "ankle_torque", "dynamic_effort", "tma_constraint", "calibrated"]
-# the library's terms (problem/objectives.py TERMS; tests/problem check that both name the same)
+# the library's terms (problem/objectives.py TERMS; tests/calibrate/test_calibration_job.py checks both name the same)
 ObjectiveTerm = Literal["ankle_torque", "dynamic_effort", "joint_acceleration", "neutral_posture", "joint_limits",
                         "placement_posture", "low_back"]
 

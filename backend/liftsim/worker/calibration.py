@@ -79,9 +79,9 @@ class CalibrationDriver:
         except _Stopped as exc:
             log.info("worker %s: calibration %s %s", self.w.worker_id, self.cal_id, exc.outcome)
             return exc.outcome
-        except Exception as exc:
+        except Exception as exc:  # e.g. the database gone for longer than _db retries: tried again (replayed)
             log.exception("worker %s: calibration %s failed", self.w.worker_id, self.cal_id)
-            return self.w._finish_fail(self.job, self.token, f"calibration error {type(exc).__name__}: {exc}")
+            return self.w._finish_fail(self.job, self.token, f"calibration error {type(exc).__name__}: {exc}", retry=True)
         finally:
             self.w.on_tick = None
         self._tick(force=True)  # the last evaluation's progress
@@ -102,6 +102,9 @@ class CalibrationDriver:
                 trials.append(Trial.from_measurement(t["name"], MeasuredLift.model_validate(row.data)))
             except (ValidationError, ExtractionError, ValueError) as exc:
                 raise ValueError(f"measurement {t['measurement_id']} ({t['name']}): no task: {exc}"[:500]) from None
+            self._tick()  # many long recordings take a while: the lease must not run out meanwhile
+        if self.lost:
+            raise calibrations.CalibrationNotFound(self.cal_id)  # another worker holds it, or it is gone
         return trials
 
     def _calibrate(self, trials: list[Trial]) -> dict[str, Any]:

@@ -29,8 +29,10 @@ import httpx
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "tests"))
 STOOPS = [REPO / "bench" / "data" / "millard2017" / f"stoop{n}.json" for n in (1, 2, 3)]
+# the workers keep this process's priority (no worker_nice of their own), so they and the serial
+# CLI compete alike with whatever else runs on the machine
 DEPLOYMENT = {"LIFTSIM_LEASE_SECONDS": "30", "LIFTSIM_HEARTBEAT_SECONDS": "5", "LIFTSIM_POLL_SECONDS": "0.5",
-              "LIFTSIM_PROGRESS_MIN_INTERVAL_S": "0.25"}
+              "LIFTSIM_PROGRESS_MIN_INTERVAL_S": "0.25", "LIFTSIM_WORKER_NICE": "0"}
 
 
 def _load() -> str:

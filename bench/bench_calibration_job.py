@@ -49,7 +49,8 @@ def as_job(db_url: str | None, workers: int, max_evals: int) -> dict:
     with live_service(db_url, n_workers=workers, env=DEPLOYMENT) as svc, httpx.Client(base_url=svc.base_url, timeout=300) as c:
         ids = [c.post(f"/api/v1/measurements?name={p.stem}", content=p.read_bytes(),
                       headers={"Content-Type": "application/json"}).raise_for_status().json()["id"] for p in STOOPS]
-        print(f"job: {workers} worker(s), load average {_load()}", flush=True)
+        print(f"job: {workers} worker(s), idle poll {DEPLOYMENT['LIFTSIM_POLL_SECONDS']} s, load average {_load()}",
+          flush=True)
         t0 = time.monotonic()
         cal = c.post("/api/v1/calibrations", json={"measurement_ids": ids, "max_evals": max_evals}).raise_for_status().json()
         last = None
@@ -87,8 +88,13 @@ def main() -> int:
     ap.add_argument("--database-url", default=None, help="default: a temporary SQLite file")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--max-evals", type=int, default=40)
+    ap.add_argument("--poll-seconds", type=float, default=0.5, help="an idle worker's sleep between claims")
+    ap.add_argument("--no-serial", action="store_true", help="only the job")
     args = ap.parse_args()
+    DEPLOYMENT["LIFTSIM_POLL_SECONDS"] = str(args.poll_seconds)
     job = as_job(args.database_url, args.workers, args.max_evals)
+    if args.no_serial:
+        return 0
     cli = serial_cli(args.max_evals)
     if job["fit"] is None:
         print(f"the job did not succeed: {job['error']}")

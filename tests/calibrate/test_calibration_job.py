@@ -4,13 +4,15 @@ its loss evaluations are inner-solve jobs on the one queue, and its fit is the s
 
 Fast: the request's checks (422 naming the field, 404 for another owner's measurement), the
 calibration's jobs kept out of /jobs, cancel and delete, the fair share's view of a driver.
-Slow: one worker alone runs a calibration (it solves its own inner jobs while it waits), and
-with two workers the worker holding the driver is SIGKILLed: the other takes the driver up
-again and replays the stored evaluations; both give the serial fit (SQLite and PostgreSQL).
+Slow: one worker alone runs a calibration (it solves its own inner jobs while it waits); its
+folds are leave_one_out()'s; with two workers the worker holding the driver is SIGKILLed: the
+other takes the driver up again and replays the stored evaluations, and the event stream
+follows it to the end; each gives the serial fit (SQLite and PostgreSQL).
 """
 
 from __future__ import annotations
 
+import json
 import signal
 import sys
 import typing
@@ -43,6 +45,18 @@ def _upload(c, n: int, headers=None) -> str:
     return r.json()["id"]
 
 
+def _read_sse(client, path: str) -> list[tuple[str, dict]]:
+    events, event = [], None
+    with client.stream("GET", path, timeout=600) as resp:
+        assert resp.status_code == 200, resp.read()
+        for line in resp.iter_lines():
+            if line.startswith("event: "):
+                event = line[7:]
+            elif line.startswith("data: "):
+                events.append((event, json.loads(line[6:])))
+    return events
+
+
 def _fields(r) -> list[str]:
     assert r.status_code == 422, r.text
     return [e["field"] for e in r.json()["errors"]]
@@ -71,6 +85,8 @@ def test_request_errors_name_their_field(keyed):
     assert _fields(post({"measurement_ids": [mine], "free": ["joint_limits"]})) == ["free.0"]  # no default start
     assert _fields(post({"measurement_ids": [mine], "start_log10": {"ankle_torque": 5.0}})) == ["start_log10.ankle_torque"]
     assert _fields(post({"measurement_ids": [mine], "max_evals": 0})) == ["max_evals"]
+    assert _fields(post({"measurement_ids": ["a\x00b"]})) == ["measurement_ids.0"]  # PostgreSQL text holds no NUL
+    assert _fields(post({"measurement_ids": [mine], "name": "x\x07"})) == ["name"]
     r = post({"measurement_ids": [mine, theirs]})
     assert r.status_code == 404 and r.json()["errors"][0]["field"] == "measurement_ids.1", r.text
     assert keyed.get("/api/v1/calibrations", headers=ALICE).json()["count"] == 0  # nothing was queued
@@ -177,6 +193,36 @@ def test_one_worker_alone_runs_a_calibration_as_calibrate_does(db_url, serial):
 
 
 @pytest.mark.slow
+def test_folds_as_jobs_are_leave_one_out(sqlite_url):
+    """With folds, each fold is fitted from cold on the other trials and predicts the held-out
+    one, as leave_one_out() does (one subject: one trial out)."""
+    from liftsim.api.app import create_app
+    from liftsim.calibrate import Trial, calibrate, leave_one_out
+    from liftsim.db.migrate import upgrade
+    from liftsim.worker.main import Worker
+
+    trials = [Trial.from_measurement(f"stoop{n}", millard(n)) for n in (1, 2)]
+    upgrade(sqlite_url)
+    settings = make_settings(sqlite_url, warm_up=False, heartbeat_seconds=0.5, lease_seconds=10)
+    with TestClient(create_app(settings, static=False)) as c:
+        ids = [_upload(c, 1), _upload(c, 2)]
+        cal = c.post("/api/v1/calibrations", json={"measurement_ids": ids, "max_evals": 2, "folds": True}).json()
+        assert Worker(settings).run(max_jobs=1) == 0
+        body = c.get(cal["links"]["self"]).json()
+    assert body["status"] == "succeeded", body
+    _assert_same_fit(body["result"]["fit"], calibrate([t.fresh() for t in trials], max_evals=2))
+    folds = body["result"]["folds"]
+    serial = leave_one_out(trials, max_evals=2)
+    assert [f["held_out"] for f in folds] == [["stoop1"], ["stoop2"]]
+    for f, s in zip(folds, serial):
+        assert f["scheme"] == s["scheme"] == "leave one trial out"
+        _assert_same_fit(f["fit"], s["fit"])
+        for name, e in s["held_out_errors"].items():
+            assert f["held_out_errors"][name]["mean_deg"] == pytest.approx(e["mean_deg"], abs=1e-6)
+    assert body["progress"]["evaluations_max"] == 2 * 3  # the fit and two folds
+
+
+@pytest.mark.slow
 def test_a_killed_drivers_calibration_is_taken_up_again(db_url, serial):
     from _live import live_service, wait_until
     from _procs import jobs, lease_pid
@@ -193,9 +239,13 @@ def test_a_killed_drivers_calibration_is_taken_up_again(db_url, serial):
         driver = next(j for j in jobs(db_url) if j["status"] == "running" and "trials" in (j["task"] or ""))
         index = [w.pid for w in svc.workers].index(lease_pid(driver["lease_owner"]))
         svc.kill_worker(index, signal.SIGKILL)
-        body = wait_until(lambda: (b := c.get(cal["links"]["self"]).json())["status"] != "running" and b,
-                          timeout_s=600, message="the calibration's end")
+        events = _read_sse(c, cal["links"]["events"])  # until the calibration ends
+        body = c.get(cal["links"]["self"]).json()
         logs = svc.logs()
+    done = [e["evaluations_done"] for kind, e in events if kind == "progress"]
+    assert done and done == sorted(done) and done[-1] == len(serial["history"])
+    assert events[-1][0] == "status" and events[-1][1]["status"] == "succeeded"
+    assert events[-1][1]["result"]["fit"]["weights"] == body["result"]["fit"]["weights"]
     assert body["status"] == "succeeded", body
     assert body["attempts"] == 2, logs  # the driver was claimed again, once
     _assert_same_fit(body["result"]["fit"], serial)

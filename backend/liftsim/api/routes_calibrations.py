@@ -26,6 +26,7 @@ from liftsim.db.engine import read_session, write_session
 from liftsim.db.models import Calibration, Job, Measurement
 from liftsim.db.status import TERMINAL_STATUSES, JobStatus
 from liftsim.problem.task import ObjectiveTerm
+from liftsim.text import Name, no_control
 
 router = APIRouter(tags=["calibrations"])
 C404 = problem_responses(401, 404)
@@ -38,7 +39,7 @@ class CalibrationCreate(BaseModel):
     """What to fit (liftsim.calibrate.calibrate's arguments; docs/measurements.md, "Calibration")."""
 
     model_config = ConfigDict(extra="forbid")
-    measurement_ids: list[Annotated[str, Field(max_length=36)]] = Field(
+    measurement_ids: list[Annotated[str, Field(max_length=36), no_control()]] = Field(
         min_length=1, max_length=MAX_TRIALS, description="your measurements, one trial each (its task: extract_task)")
     free: list[ObjectiveTerm] = Field(list(FREE), min_length=1, description="the terms whose log10-weights are fitted")
     fixed: dict[ObjectiveTerm, Weight] = Field(dict(FIXED), description="the terms held at these weights")
@@ -47,7 +48,7 @@ class CalibrationCreate(BaseModel):
     max_evals: int = Field(40, ge=1, le=500, description="loss evaluations of the fit (each: one solve per trial)")
     folds: bool = Field(False, description="also cross-validate: leave one subject out (one trial out where all "
                                            "trials are of one subject), each fold fitted from cold")
-    name: str | None = Field(None, max_length=200)
+    name: Name | None = None
 
 
 class CalibrationPublic(BaseModel):

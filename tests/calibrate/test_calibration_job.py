@@ -121,6 +121,17 @@ def test_a_calibration_is_one_driver_job_kept_out_of_jobs(keyed, sqlite_url):
         assert conn.execute(sa.text("SELECT COUNT(*) FROM jobs")).scalar() == 0
 
 
+def test_a_measurement_deleted_before_the_driver_starts_fails_it_by_name(client, sqlite_url):
+    from liftsim.worker.main import Worker
+
+    ids = [_upload(client, 1), _upload(client, 2)]
+    cal = client.post("/api/v1/calibrations", json={"measurement_ids": ids}).json()
+    assert client.delete(f"/api/v1/measurements/{ids[1]}").status_code == 204
+    assert Worker(make_settings(sqlite_url, warm_up=False)).run(max_jobs=1) == 0
+    body = client.get(cal["links"]["self"]).json()
+    assert body["status"] == "failed" and body["error"] == f"measurement {ids[1]} (stoop2) was deleted", body
+
+
 def test_a_driver_is_not_a_running_solve_of_its_owner(db_url, seed_task):
     """The fair share counts a running driver as no solve (its owner's inner jobs take turns
     like any job), and a worker that drives claims no other driver."""

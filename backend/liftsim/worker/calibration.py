@@ -67,14 +67,14 @@ class CalibrationDriver:
     # ------------------------------------------------------------ the run
     def run(self) -> str:
         log.info("worker %s: calibration %s (job %s attempt %d)", self.w.worker_id, self.cal_id, self.job, self.token)
-        try:
-            trials = self._trials()
-        except calibrations.CalibrationNotFound:
-            return "abandoned"
-        except ValueError as exc:  # a measurement gone or unreadable: the request cannot be run
-            return self.w._finish_fail(self.job, self.token, str(exc))
         self.w.on_tick = self._tick
         try:
+            try:
+                trials = self._trials()
+            except calibrations.CalibrationNotFound:
+                return "abandoned"
+            except ValueError as exc:  # a measurement gone or unreadable: the request cannot be run
+                return self.w._finish_fail(self.job, self.token, str(exc))
             result = self._calibrate(trials)
         except _Stopped as exc:
             log.info("worker %s: calibration %s %s", self.w.worker_id, self.cal_id, exc.outcome)
@@ -90,9 +90,8 @@ class CalibrationDriver:
     def _trials(self) -> list[Trial]:
         """The trials of the spec's measurements (ValueError naming one that is gone or unreadable)."""
         ids = [t["measurement_id"] for t in self.spec["trials"]]
-        with_session = self.w._db
-        self.owner, rows = with_session(calibrations.owner_and_measurements, self.cal_id, ids)
-        self.started_at = with_session(lambda s: s.scalar(select(Job.started_at).where(Job.id == self.job))) or utcnow()
+        self.owner, rows = self.w._db(calibrations.owner_and_measurements, self.cal_id, ids)
+        self.started_at = self.w._db(lambda s: s.scalar(select(Job.started_at).where(Job.id == self.job))) or utcnow()
         trials = []
         for t in self.spec["trials"]:
             row = rows.get(t["measurement_id"])

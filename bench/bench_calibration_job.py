@@ -43,7 +43,7 @@ def _t(value: str) -> dt.datetime:
     return dt.datetime.fromisoformat(value.removesuffix("Z"))
 
 
-def as_job(db_url: str | None, workers: int, max_evals: int) -> dict:
+def as_job(db_url: str | None, workers: int, max_evals: int, logs: str | None = None) -> dict:
     from _live import live_service
 
     with live_service(db_url, n_workers=workers, env=DEPLOYMENT) as svc, httpx.Client(base_url=svc.base_url, timeout=300) as c:
@@ -65,6 +65,8 @@ def as_job(db_url: str | None, workers: int, max_evals: int) -> dict:
                 break
             time.sleep(0.5)
         wall = time.monotonic() - t0
+        if logs:
+            Path(logs).write_text(svc.logs(None))
     print(f"job: {body['status']}, wall {wall:.1f} s from the POST, driver "
           f"{(_t(body['finished_at']) - _t(body['started_at'])).total_seconds():.1f} s; load average {_load()}")
     return {"wall_s": wall, "fit": body["result"]["fit"] if body["result"] else None, "error": body["error"]}
@@ -90,9 +92,10 @@ def main() -> int:
     ap.add_argument("--max-evals", type=int, default=40)
     ap.add_argument("--poll-seconds", type=float, default=0.5, help="an idle worker's sleep between claims")
     ap.add_argument("--no-serial", action="store_true", help="only the job")
+    ap.add_argument("--logs", help="write the service's logs (API, workers) to this file")
     args = ap.parse_args()
     DEPLOYMENT["LIFTSIM_POLL_SECONDS"] = str(args.poll_seconds)
-    job = as_job(args.database_url, args.workers, args.max_evals)
+    job = as_job(args.database_url, args.workers, args.max_evals, args.logs)
     if args.no_serial:
         return 0
     cli = serial_cli(args.max_evals)

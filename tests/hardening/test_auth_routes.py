@@ -62,10 +62,16 @@ def world(tmp_path_factory):
     assert sweep.status_code == 202, sweep.text
     measurement = client.post("/api/v1/measurements", content=MEASURED, headers=h)
     assert measurement.status_code == 201, measurement.text
+    calibration = client.post("/api/v1/calibrations", json=_calibration(measurement.json()["id"]), headers=h)
+    assert calibration.status_code == 202, calibration.text
     yield {"app": app, "client": client, "done": done, "queued": queued, "sweep": sweep.json()["id"],
-           "measurement": measurement.json()["id"]}
+           "measurement": measurement.json()["id"], "calibration": calibration.json()["id"]}
     client.close()
     dispose_engines()
+
+
+def _calibration(measurement_id: str) -> dict:
+    return {"measurement_ids": [measurement_id], "max_evals": 2}
 
 
 def _routes(app) -> list[tuple[str, str]]:
@@ -85,18 +91,21 @@ def _fresh(world, collection: str, body: dict) -> str:
 
 def _request(world, method: str, path: str, key: str | None, *, for_cancel: bool = False):
     params = set(re.findall(r"{(\w+)}", path))
-    unknown = params - {"job_id", "sweep_id", "measurement_id"}
+    unknown = params - {"job_id", "sweep_id", "measurement_id", "calibration_id"}
     assert not unknown, f"{method} {path}: teach this test how to fill {unknown}"
     job = world["queued"] if path.endswith("/cancel") else world["done"][0]
     sweep = world["sweep"]
-    measurement = world["measurement"]
+    measurement, calibration = world["measurement"], world["calibration"]
     if method == "DELETE":  # a fresh job, sweep or measurement of alice's for each call: the shared ones stay
         job, sweep = _fresh(world, "/api/v1/jobs", SEED_TASK), _fresh(world, "/api/v1/sweeps", SWEEP)
         if "{measurement_id}" in path:
             r = world["client"].post("/api/v1/measurements", content=MEASURED, headers={"X-API-Key": ALICE})
             assert r.status_code == 201, r.text
             measurement = r.json()["id"]
-    url = path.replace("{job_id}", job).replace("{sweep_id}", sweep).replace("{measurement_id}", measurement)
+        if "{calibration_id}" in path:
+            calibration = _fresh(world, "/api/v1/calibrations", _calibration(world["measurement"]))
+    url = (path.replace("{job_id}", job).replace("{sweep_id}", sweep).replace("{measurement_id}", measurement)
+           .replace("{calibration_id}", calibration))
     kw: dict = {"headers": {"X-API-Key": key} if key else {}}
     if path == "/api/v1/compare":
         kw["params"] = {"ids": ",".join(world["done"])}
@@ -110,6 +119,8 @@ def _request(world, method: str, path: str, key: str | None, *, for_cancel: bool
         kw["json"] = SEED_TASK
     elif method == "POST" and path == "/api/v1/sweeps":
         kw["json"] = SWEEP
+    elif method == "POST" and path == "/api/v1/calibrations":
+        kw["json"] = _calibration(world["measurement"])
     with world["client"].stream(method, url, **kw) as r:
         r.read() if r.status_code != 200 or "event-stream" not in r.headers.get("content-type", "") else None
         return r

@@ -88,6 +88,17 @@ schemathesis.openapi.media_type("application/octet-stream", st.one_of(c3d_files(
 schemathesis.openapi.media_type("text/csv", csv_files())
 schemathesis.openapi.media_type("text/plain", st.one_of(trc_files(), csv_files()))
 
+
+@schemathesis.serializer("text/csv", "text/plain")
+def _text_body(ctx, value):
+    """A text body as it is; any other value schemathesis makes for these media types (its
+    examples and negative data are drawn from the JSON schema too, e.g. [null, null]) as its
+    JSON text, which the API must refuse with a 4xx like any unreadable file. The requests
+    transport cannot send a list of non-pairs as a body at all."""
+    if isinstance(value, bytes):
+        return value
+    return (value if isinstance(value, str) else json.dumps(value)).encode()
+
 schema = schemathesis.openapi.from_asgi("/api/v1/openapi.json", APP).include(
     path_regex=r"^/api/v1/(measurements|sweeps|jobs/\{job_id\}/(compare-scene|scene))")
 schema.config.auth.openapi = OpenAPIAuthConfig(schemes={"APIKeyHeader": {"api_key": KEY}})

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import json
 import os
 import signal
 import socket
@@ -30,6 +31,19 @@ import httpx
 REPO = Path(__file__).resolve().parents[1]
 TESTS = Path(__file__).resolve().parent
 TERMINAL = {"succeeded", "failed", "cancelled"}
+
+
+def read_sse(client: httpx.Client, path: str, timeout: float = 120) -> list[tuple[str, dict]]:
+    """Every (event, data) of a Server-Sent Events stream, read until the server ends it."""
+    events, event = [], None
+    with client.stream("GET", path, timeout=timeout) as resp:
+        assert resp.status_code == 200 and resp.headers["content-type"].startswith("text/event-stream"), resp.read()
+        for line in resp.iter_lines():
+            if line.startswith("event: "):
+                event = line[7:]
+            elif line.startswith("data: "):
+                events.append((event, json.loads(line[6:])))
+    return events
 
 TEST_ENV = {
     "LIFTSIM_LEASE_SECONDS": "3",

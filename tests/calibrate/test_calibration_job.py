@@ -12,7 +12,6 @@ follows it to the end; each gives the serial fit (SQLite and PostgreSQL).
 
 from __future__ import annotations
 
-import json
 import signal
 import sys
 import typing
@@ -43,18 +42,6 @@ def _upload(c, n: int, headers=None) -> str:
                headers={**(headers or {}), "Content-Type": "application/json"})
     assert r.status_code == 201, r.text
     return r.json()["id"]
-
-
-def _read_sse(client, path: str) -> list[tuple[str, dict]]:
-    events, event = [], None
-    with client.stream("GET", path, timeout=600) as resp:
-        assert resp.status_code == 200, resp.read()
-        for line in resp.iter_lines():
-            if line.startswith("event: "):
-                event = line[7:]
-            elif line.startswith("data: "):
-                events.append((event, json.loads(line[6:])))
-    return events
 
 
 def _fields(r) -> list[str]:
@@ -235,7 +222,7 @@ def test_folds_as_jobs_are_leave_one_out(sqlite_url):
 
 @pytest.mark.slow
 def test_a_killed_drivers_calibration_is_taken_up_again(db_url, serial):
-    from _live import live_service, wait_until
+    from _live import live_service, read_sse, wait_until
     from _procs import jobs, lease_pid
 
     env = {"LIFTSIM_WARM_UP": "false", "LIFTSIM_LEASE_SECONDS": "8", "LIFTSIM_HEARTBEAT_SECONDS": "0.5"}
@@ -250,7 +237,7 @@ def test_a_killed_drivers_calibration_is_taken_up_again(db_url, serial):
         driver = next(j for j in jobs(db_url) if j["status"] == "running" and "trials" in (j["task"] or ""))
         index = [w.pid for w in svc.workers].index(lease_pid(driver["lease_owner"]))
         svc.kill_worker(index, signal.SIGKILL)
-        events = _read_sse(c, cal["links"]["events"])  # until the calibration ends
+        events = read_sse(c, cal["links"]["events"], timeout=600)  # until the calibration ends
         body = c.get(cal["links"]["self"]).json()
         logs = svc.logs()
     done = [e["evaluations_done"] for kind, e in events if kind == "progress"]

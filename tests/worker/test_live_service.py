@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import re
 
 import httpx
@@ -10,23 +9,11 @@ import pytest
 from sqlalchemy import func, select
 
 from _constraint_check import check_result_constraints
-from _live import live_service, wait_until
+from _live import live_service, read_sse, wait_until
 from liftsim.db.engine import read_session
 from liftsim.db.models import Job, Result
 
 pytestmark = pytest.mark.slow
-
-
-def read_sse(client: httpx.Client, path: str) -> list[tuple[str, dict]]:
-    events, event = [], None
-    with client.stream("GET", path, timeout=120) as resp:
-        assert resp.status_code == 200 and resp.headers["content-type"].startswith("text/event-stream")
-        for line in resp.iter_lines():
-            if line.startswith("event: "):
-                event = line[7:]
-            elif line.startswith("data: "):
-                events.append((event, json.loads(line[6:])))
-    return events
 
 
 def audit(db_url: str) -> dict[str, tuple[str, int, int]]:

@@ -26,7 +26,9 @@ from liftsim.result import N_SAMPLES, evaluate_task
 
 CHECK_SAMPLES = 2 * (N_SAMPLES - 1) + 1  # every result sample and the midpoints between them
 MAX_ROUNDS = 6
-SLOT_SIZES = (4, 12)  # check-slot solvers: the smallest that holds the times found is used
+# check-slot solvers: the smallest that holds the times found is used (an unused slot's rows still
+# cost every Ipopt iteration; docs/engine.md, "Limits between the time sequences")
+SLOT_SIZES = (2, 4, 6, 8, 10, 12)
 TOL_TORQUE_FRAC = 1e-6  # of the joint's torque scale
 TOL_ROM_RAD = 1e-7
 TOL_COLLISION_M = 1e-5

@@ -32,6 +32,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "backend"))
 
 from liftsim.calibrate import Trial, calibrate, leave_one_out  # noqa: E402
+from liftsim.calibrate.search import FREE  # noqa: E402
 from liftsim.cli.calibrate import FitProgress  # noqa: E402
 from liftsim.measure import from_json  # noqa: E402
 from liftsim.measure.compare import compare_lift  # noqa: E402
@@ -105,22 +106,27 @@ def main() -> None:
     ap.add_argument("--write", action="store_true", help=f"store the fit in {CALIBRATED_PRESET.name}")
     ap.add_argument("--speed", type=int, metavar="N", help="time one fit on N recordings, serial and parallel")
     ap.add_argument("--workers", type=int, default=2, help="processes per fit (--speed: of the parallel one)")
+    ap.add_argument("--body", default="scaled", choices=("scaled", "recording"),
+                    help="every task's body: scaled from stature and mass, or the recording's segment lengths")
+    ap.add_argument("--free", default=",".join(FREE), help=f"comma-separated log10-weights to fit (default {','.join(FREE)}; "
+                    "dynamic effort is held at 1)")
     args = ap.parse_args()
+    free = tuple(args.free.split(","))
     meas = {k: from_json(p.read_text()) for k, p in TRIALS.items()}
-    trials = [Trial.from_measurement(k, m) for k, m in meas.items()]
+    trials = [Trial.from_measurement(k, m, body=args.body) for k, m in meas.items()]
     if args.speed:
         speed(trials, args.speed, args.max_evals or 40, args.workers)
         return
     args.max_evals = args.max_evals or 60
 
     t0 = time.perf_counter()
-    full = calibrate(trials, max_evals=args.max_evals, workers=args.workers)
+    full = calibrate(trials, free=free, max_evals=args.max_evals, workers=args.workers)
     wall = time.perf_counter() - t0
     print(f"calibration on {len(trials)} trials, {len(full['log10_weights'])} free weights: wall {wall:.1f} s "
           f"(goal <= 120 s), {full['evaluations']} loss evaluations, {full['inner_solves']} inner solves "
           f"({full['cold_inner_solves']} cold), loss {full['start_loss_deg']:.2f} -> {full['loss_deg']:.2f} deg")
     print("  weights: " + ", ".join(f"{k} {v:.4g}" for k, v in full["weights"].items()))
-    folds = leave_one_out(trials, max_evals=args.max_evals, workers=args.workers)
+    folds = leave_one_out(trials, free=free, max_evals=args.max_evals, workers=args.workers)
     for f in folds:
         print(f"  fold without {f['held_out']}: weights "
               + ", ".join(f"{k} {v:.4g}" for k, v in f["fit"]["weights"].items())
@@ -137,7 +143,7 @@ def main() -> None:
         held = next(f for f in folds if stem in f["held_out"])
         runs = {**problems, "calibrated held-out": {"objective": {"weights": held["fit"]["weights"]}}}
         for label, over in runs.items():
-            res = solve_task(extract_task(m, ph, **over))
+            res = solve_task(extract_task(m, ph, body=args.body, **over))
             c = compare_lift(res, m, ph, with_verdicts=False)
             table.setdefault(label, {})[stem] = _summary(c)
             _row(stem, label, c, "" if res["solver"]["success"] else res["solver"]["status"])

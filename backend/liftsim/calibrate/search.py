@@ -16,9 +16,11 @@ from scipy.optimize import minimize
 FAIL_LOSS_DEG = 90.0
 FREE = ("ankle_torque", "joint_acceleration", "neutral_posture")
 FIXED = {"dynamic_effort": 1.0}
-# start: today's default objective relative to its effort weight (ankle 1 : effort 0.1 :
-# acceleration 1e-4 → 10 : 1 : 1e-3) with a small posture weight
-START_LOG10 = {"ankle_torque": 1.0, "joint_acceleration": -3.0, "neutral_posture": -3.0}
+# start: the seed preset's objective relative to its effort weight (ankle 1 : effort 0.1 :
+# acceleration 1e-4 → 10 : 1 : 1e-3) with a small posture weight; the placement and limit
+# terms at the human_lift preset's weights (problem/objectives.py HUMAN_LIFT_WEIGHTS: 2, 0.3)
+START_LOG10 = {"ankle_torque": 1.0, "joint_acceleration": -3.0, "neutral_posture": -3.0,
+               "placement_posture": 0.3, "joint_limits": -0.5}
 LOG10_BOUNDS = {"ankle_torque": (-4.0, 2.0), "joint_acceleration": (-7.0, 0.0), "neutral_posture": (-6.0, 1.0),
                 "dynamic_effort": (-4.0, 2.0)}
 DEFAULT_LOG10_BOUNDS = (-6.0, 2.0)  # a term of objectives.TERMS without its own entry above

@@ -1903,7 +1903,8 @@ components:
           type: object
           title: Start Log10
           description: 'log10 start of free terms (default {''ankle_torque'': 1.0, ''joint_acceleration'':
-            -3.0, ''neutral_posture'': -3.0}; a free term not there needs one)'
+            -3.0, ''neutral_posture'': -3.0, ''placement_posture'': 0.3, ''joint_limits'': -0.5}; a free
+            term not there needs one)'
           default: {}
         max_evals:
           type: integer

@@ -57,7 +57,8 @@ def _summary(c):
     return {"segment_rmse_deg": {s: c["segment_angles"]["per_angle"][s]["rmse"] for s in SEGMENTS},
             "mean_segment_rmse_deg": c["segment_angles"]["mean_rmse_deg"],
             "joint_rmse_deg": {j: c["joint_angles"]["per_angle"][j]["rmse"] for j in JOINTS},
-            "mean_joint_rmse_deg": c["joint_angles"]["mean_rmse_deg"]}
+            "mean_joint_rmse_deg": c["joint_angles"]["mean_rmse_deg"],
+            "end_error_deg": {j: c["joint_angles"]["per_angle"][j]["end_error"] for j in ("knee", "hip")}}
 
 
 # the synthetic variants of each Millard trial (label: task changes), cycled until N recordings
@@ -149,16 +150,22 @@ def main() -> None:
             _row(stem, label, c, "" if res["solver"]["success"] else res["solver"]["status"])
     print("\nmean over the trials, segment-angle RMSE: "
           + ", ".join(f"{k} {np.mean([v['mean_segment_rmse_deg'] for v in t.values()]):.2f}" for k, t in table.items()))
+    print("end knee / hip error (predicted - recorded), per trial:")
+    for k, t in table.items():
+        print(f"  {k:<20}" + "  ".join(f"{stem} {v['end_error_deg']['knee']:+.1f}/{v['end_error_deg']['hip']:+.1f}"
+                                        for stem, v in t.items()))
     print("per segment, mean over the trials:")
     for k, t in table.items():
         print(f"  {k:<20}" + "".join(f"{s} {np.mean([v['segment_rmse_deg'][s] for v in t.values()]):5.1f}  "
                                        for s in SEGMENTS))
     if args.write:
         preset = {
-            "name": "calibrated", "basis": ["ankle_torque", "dynamic_effort", "joint_acceleration", "neutral_posture"],
+            "name": "calibrated", "basis": ["dynamic_effort", *free],
             "weights": full["weights"], "log10_weights": full["log10_weights"], "fixed": full["fixed"],
             "fitted_on": {"trials": full["fitted_on"], "source": SOURCE,
-                          "task": "extract_task of each trial: default preset, objective weights as above"},
+                          "body": args.body,
+                          "task": f"extract_task of each trial (body {args.body!r}): default preset, objective "
+                                  "weights as above"},
             "fit": {"mean_segment_rmse_deg": float(np.mean([v["mean_segment_rmse_deg"]
                                                             for v in table["calibrated in-sample"].values()])),
                     "per_trial": table["calibrated in-sample"], "loss_during_fit_deg": full["loss_deg"],

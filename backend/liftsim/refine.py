@@ -28,7 +28,7 @@ CHECK_SAMPLES = 2 * (N_SAMPLES - 1) + 1  # every result sample and the midpoints
 MAX_ROUNDS = 6
 # check-slot solvers: the smallest that holds the times found is used (an unused slot's rows still
 # cost every Ipopt iteration; docs/engine.md, "Limits between the time sequences")
-SLOT_SIZES = (2, 4, 6, 8, 10, 12)
+SLOT_SIZES = (2, 4, 6, 8, 10, 12, 16)
 TOL_TORQUE_FRAC = 1e-6  # of the joint's torque scale
 TOL_ROM_RAD = 1e-7
 TOL_COLLISION_M = 1e-5

@@ -26,11 +26,13 @@ def _mean_rmse(trial: str, **overrides) -> float:
 @pytest.mark.slow
 def test_stored_fit_and_folds_are_reproduced():
     data = calibrated_preset()
+    body = data["fitted_on"].get("body", "scaled")  # the body the fit's tasks had
     for trial, row in data["fit"]["per_trial"].items():
-        assert _mean_rmse(trial, objective="calibrated") == pytest.approx(row["mean_segment_rmse_deg"], abs=0.05)
+        got = _mean_rmse(trial, objective="calibrated", body=body)
+        assert got == pytest.approx(row["mean_segment_rmse_deg"], abs=0.05)
     for fold in data["cross_validation"]["folds"]:
         assert fold["held_out"] in data["fitted_on"]["trials"]
-        got = _mean_rmse(fold["held_out"], objective={"weights": fold["weights"]})
+        got = _mean_rmse(fold["held_out"], objective={"weights": fold["weights"]}, body=body)
         assert got == pytest.approx(fold["held_out_errors"]["mean_segment_rmse_deg"], abs=0.05)
     # the evidence the docs state: held out, the calibrated weights beat today's default and the seed preset
     held = data["cross_validation"]["mean_held_out_segment_rmse_deg"]

@@ -69,7 +69,7 @@ def test_request_errors_name_their_field(keyed):
     assert _fields(post({"measurement_ids": [mine], "fixed": {"bogus": 1.0}})) == ["fixed.bogus"]
     assert _fields(post({"measurement_ids": [mine], "fixed": {"ankle_torque": 1.0}})) == ["fixed.ankle_torque"]
     assert _fields(post({"measurement_ids": [mine, mine]})) == ["measurement_ids.1"]
-    assert _fields(post({"measurement_ids": [mine], "free": ["joint_limits"]})) == ["free.0"]  # no default start
+    assert _fields(post({"measurement_ids": [mine], "free": ["low_back"]})) == ["free.0"]  # no default start
     assert _fields(post({"measurement_ids": [mine], "start_log10": {"ankle_torque": 5.0}})) == ["start_log10.ankle_torque"]
     assert _fields(post({"measurement_ids": [mine], "max_evals": 0})) == ["max_evals"]
     assert _fields(post({"measurement_ids": ["a\x00b"]})) == ["measurement_ids.0"]  # PostgreSQL text holds no NUL

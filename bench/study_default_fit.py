@@ -1,0 +1,134 @@
+"""Choosing the default objective's weights on evidence, with the choice judged held out
+(docs/measurements.md, "Choosing the default").
+
+    .venv/bin/python bench/study_default_fit.py [--workers 2]
+
+A grid of weightings of the default's terms (problem/objectives.py: dynamic effort held at 1;
+placement posture, joint limits, joint acceleration varied) is solved on
+- the two workplace lifts of tests/solve/test_human_posture.py (the seed lift and a floor-to-bench
+  lift), with that test's five posture checks: a weighting that fails any of them (or fails to
+  solve) is not admissible, whatever it scores on the recordings;
+- the three Millard 2017 stoops (bench/data/millard2017) on the recording's body
+  (`"body": "recording"`, measure/task.py): mean segment-angle RMSE, end knee and hip errors.
+
+Then leave one trial out: for each Millard trial, the admissible weighting with the lowest mean
+RMSE on the other two is chosen and scored on the held-out one, which took no part in the
+choice. Prints the grid, each fold's choice and its held-out figures, and the weighting chosen
+on all three trials (the candidate for the default; in-sample there, so its held-out figure is
+the folds').
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent / "tests"))
+
+from liftsim.measure import from_json  # noqa: E402
+from liftsim.measure.compare import compare_lift  # noqa: E402
+from liftsim.measure.task import extract_task, lift_phase  # noqa: E402
+from liftsim.problem.errors import SolveFailed  # noqa: E402
+from liftsim.solve import solve_task  # noqa: E402
+from solve.test_human_posture import LIFTS  # noqa: E402
+
+MILLARD = {f"stoop{n}": HERE / "data" / "millard2017" / f"stoop{n}.json" for n in (1, 2, 3)}
+PLACEMENT = (0.5, 1.0, 2.0)
+LIMITS = (0.03, 0.1, 0.3)
+ACCEL = (1e-4, 3e-4, 1e-3)
+
+
+def posture_failures(r: dict) -> list[str]:
+    """The checks of tests/solve/test_human_posture.py that `r` fails (surfaces: the solve holds them)."""
+    a, t = r["trajectory"]["joint_angles_deg"], np.asarray(r["trajectory"]["t"])
+    k, h = np.asarray(a["knee"]), np.asarray(a["hip"])
+    out = []
+    if k[0] < 20.0 or h[0] > r["model"]["joint_ranges_deg"]["hip"][1] - 5.0:
+        out.append(f"lift-off stoop (knee {k[0]:.0f}, hip {h[0]:.0f})")
+    if k[-1] > 30.0 or h[-1] > 70.0:
+        out.append(f"placement knee {k[-1]:.0f}, hip {h[-1]:.0f}")
+    if np.max(k - np.minimum.accumulate(k)) > 10.0:
+        out.append("knee re-bends")
+    mid, total = int(np.searchsorted(t, t[-1] / 2)), k[0] - k[-1]
+    if total <= 0 or k[0] - k[mid] < 0.5 * total:
+        out.append("knee extension late")
+    return out
+
+
+def evaluate(weights: dict) -> dict:
+    objective = {"weights": weights}
+    fails = []
+    for name, task in LIFTS.items():
+        try:
+            fails += [f"{name}: {f}" for f in posture_failures(solve_task({**task, "objective": objective}))]
+        except SolveFailed as e:
+            fails.append(f"{name}: solve failed ({str(e)[:60]})")
+    millard = {}
+    for stem, path in MILLARD.items():
+        m = from_json(path.read_text())
+        ph = lift_phase(m)
+        try:
+            c = compare_lift(solve_task(extract_task(m, ph, body="recording", objective=objective)), m, ph,
+                             with_verdicts=False)
+        except SolveFailed:
+            millard[stem] = None
+            continue
+        jt = c["joint_angles"]["per_angle"]
+        millard[stem] = {"rmse": c["segment_angles"]["mean_rmse_deg"], "end_knee": jt["knee"]["end_error"],
+                         "end_hip": jt["hip"]["end_error"]}
+    return {"weights": weights, "posture_failures": fails, "millard": millard}
+
+
+def _mean(row: dict, stems) -> float:
+    vals = [row["millard"][s] for s in stems]
+    return float("inf") if any(v is None for v in vals) else float(np.mean([v["rmse"] for v in vals]))
+
+
+def _label(w: dict) -> str:
+    return f"placement {w['placement_posture']:g}, limits {w['joint_limits']:g}, accel {w['joint_acceleration']:g}"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--workers", type=int, default=2)
+    args = ap.parse_args()
+    grid = [{"dynamic_effort": 1.0, "placement_posture": p, "joint_limits": lim, "joint_acceleration": acc}
+            for p, lim, acc in itertools.product(PLACEMENT, LIMITS, ACCEL)]
+    with ProcessPoolExecutor(args.workers) as ex:
+        rows = list(ex.map(evaluate, grid))
+    stems = list(MILLARD)
+    print("grid (Millard on the recording body: mean segment RMSE per trial; admissible = passes the posture checks)")
+    for r in rows:
+        per = ", ".join("failed" if r["millard"][s] is None else f"{r['millard'][s]['rmse']:.1f}" for s in stems)
+        print(f"  {_label(r['weights']):<45} Millard {_mean(r, stems):5.2f}° ({per})  "
+              + ("admissible" if not r["posture_failures"] else "NOT admissible: " + "; ".join(r["posture_failures"])))
+    ok = [r for r in rows if not r["posture_failures"]]
+    if not ok:
+        print("no admissible weighting")
+        return
+    print("\nleave one trial out: chosen on the other two, scored on the held-out one")
+    held = []
+    for s in stems:
+        train = [x for x in stems if x != s]
+        best = min(ok, key=lambda r: _mean(r, train))
+        h = best["millard"][s]
+        held.append(h)
+        print(f"  held out {s}: chose {_label(best['weights'])} (in-sample {_mean(best, train):.2f}°); held-out "
+              + ("failed" if h is None else f"{h['rmse']:.2f}°, end knee {h['end_knee']:+.1f}°, end hip {h['end_hip']:+.1f}°"))
+    if all(h is not None for h in held):
+        print(f"  mean held-out {np.mean([h['rmse'] for h in held]):.2f}°; worst end knee "
+              f"{max(abs(h['end_knee']) for h in held):.1f}°, worst end hip {max(abs(h['end_hip']) for h in held):.1f}°")
+    best = min(ok, key=lambda r: _mean(r, stems))
+    print(f"\nchosen on all three trials: {_label(best['weights'])}; in-sample {_mean(best, stems):.2f}° "
+          + "; ".join(f"{s} end knee {best['millard'][s]['end_knee']:+.1f}°, hip {best['millard'][s]['end_hip']:+.1f}°"
+                      for s in stems))
+
+
+if __name__ == "__main__":
+    main()

@@ -3053,7 +3053,8 @@ components:
           type: array
           maxItems: 2
           title: Postures
-          description: the ends whose recorded joint angles go into the task's postures
+          description: the ends whose recorded joint angles go into the task's postures; with both, the
+            task's objective is "calibrated" (docs/measurements.md, "Task extraction")
         body:
           type: string
           enum:

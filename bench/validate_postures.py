@@ -8,7 +8,12 @@ placement as hard constraints (± tolerance), the recording's mean segment lengt
 It is solved under each objective and compared on time-normalised segment angles (as
 bench/validate_measured.py). Prints per trial the solver status, the segment-angle RMSE (deg),
 the broken constraints of the recorded motion on the task's body (measure/feasibility.py), and the
-objective's weighted total on the recording beside the prediction's.
+objective's weighted total on the recording beside the prediction's. The problems:
+- `extracted`: the task as the route makes it; with both ends observed its objective is
+  `"calibrated"` (weights fitted on these three trials without postures: in-sample);
+- `human_lift`, `ankle_torque`, `dynamic_effort`: that objective instead;
+- `calibrated held out`: each trial with the weights of the calibration fold that left it out
+  (backend/liftsim/calibrate/calibrated.json, `cross_validation`).
 """
 
 from __future__ import annotations
@@ -26,11 +31,12 @@ from liftsim.measure.feasibility import feasibility_report  # noqa: E402
 from liftsim.measure.format import SEGMENTS  # noqa: E402
 from liftsim.measure.task import extract_task, lift_phase  # noqa: E402
 from liftsim.problem.errors import SolveFailed, TaskUnreachable  # noqa: E402
+from liftsim.problem.objectives import calibrated_preset  # noqa: E402
 from liftsim.solve import solve_task  # noqa: E402
 
 TRIALS = [HERE / "data" / "millard2017" / f"stoop{n}.json" for n in (1, 2, 3)]
-PROBLEMS = {"default": {}, "ankle_torque": {"objective": "ankle_torque"}, "calibrated": {"objective": "calibrated"},
-            "dynamic_effort": {"objective": "dynamic_effort"}}
+PROBLEMS = {"extracted": {}, "human_lift": {"objective": "human_lift"}, "ankle_torque": {"objective": "ankle_torque"},
+            "dynamic_effort": {"objective": "dynamic_effort"}, "calibrated held out": None}
 
 
 def _broken(report: dict) -> str:
@@ -46,7 +52,7 @@ def main() -> None:
     args = ap.parse_args()
     ends = tuple(e for e in args.ends.split(",") if e)
     print(f"postures {ends}, body {args.body}; segment-angle RMSE, degrees (101 samples)")
-    print(f"{'trial':<8} {'problem':<15} {'status':<22}" + "".join(f"{s[:8]:>9}" for s in SEGMENTS)
+    print(f"{'trial':<8} {'problem':<20} {'status':<22}" + "".join(f"{s[:8]:>9}" for s in SEGMENTS)
           + f"{'mean':>8}{'J rec':>9}{'J pred':>9}")
     means: dict[str, list[float]] = {o: [] for o in args.problems.split(",")}
     notes = []
@@ -54,7 +60,11 @@ def main() -> None:
         m = from_json(path.read_text())
         ph = lift_phase(m)
         for name in means:
-            task = extract_task(m, ph, postures=ends, body=args.body, **PROBLEMS[name])
+            over = PROBLEMS[name]
+            if over is None:  # the fold that did not see this trial
+                fold = next(f for f in calibrated_preset()["cross_validation"]["folds"] if f["held_out"] == path.stem)
+                over = {"objective": {"weights": fold["weights"]}}
+            task = extract_task(m, ph, postures=ends, body=args.body, **over)
             try:
                 res = solve_task(task)
             except TaskUnreachable as exc:
@@ -68,7 +78,7 @@ def main() -> None:
             if res["solver"].get("success"):
                 means[name].append(seg["mean_rmse_deg"])
             j_rec, j_pred = (rep["objective"][k]["weighted_total"] for k in ("recording", "prediction"))
-            print(f"{path.stem:<8} {name:<15} {status:<22}" + "".join(f"{seg['per_angle'][s]['rmse']:9.1f}" for s in SEGMENTS)
+            print(f"{path.stem:<8} {name:<20} {status:<22}" + "".join(f"{seg['per_angle'][s]['rmse']:9.1f}" for s in SEGMENTS)
                   + f"{seg['mean_rmse_deg']:8.1f}{j_rec:9.3f}{j_pred:9.3f}")
             if name == next(iter(means)):
                 notes.append(f"{path.stem}: the recorded motion breaks: {_broken(rep)}")

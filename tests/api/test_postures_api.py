@@ -53,6 +53,10 @@ def test_measured_task_with_recorded_postures_and_body(client):
     assert task["postures"]["start"] == {j: round(v, 1) for j, v in out["start_posture_deg"].items()}
     assert set(task["subject"]["segments_m"]) == {"shank", "thigh", "trunk", "upper_arm", "forearm"}
     assert client.post("/api/v1/jobs", json=task).status_code == 202  # it passes the checks before queueing
+    # both ends given: the calibrated objective (measure/task.py ENDS_GIVEN_OBJECTIVE); one end: the default's
+    assert task["objective"] == "calibrated" and plain.json()["task"]["objective"] == "human_lift"
+    one = client.post(m["links"]["task"], json={"postures": ["start"], "body": "recording"}).json()["task"]
+    assert set(one["postures"]) >= {"start"} and not one["postures"].get("end") and one["objective"] == "human_lift"
     assert _problem_fields(client.post(m["links"]["task"], json={"postures": ["middle"]})) == ["postures.0"]
     assert _problem_fields(client.post(m["links"]["task"], json={"body": "scanned"})) == ["body"]
 

@@ -186,7 +186,9 @@ class TaskOptions(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     postures: list[Literal["start", "end"]] = Field(
-        default_factory=list, max_length=2, description="the ends whose recorded joint angles go into the task's postures")
+        default_factory=list, max_length=2, description=(
+            "the ends whose recorded joint angles go into the task's postures; with both, the task's objective is "
+            '"calibrated" (docs/measurements.md, "Task extraction")'))
     body: Literal["scaled", "recording"] = Field(
         "scaled", description='"recording": the subject carries the recording\'s segment lengths (subject.segments_m)')
 

@@ -26,6 +26,11 @@ Options of `extract_task` (the body of `POST /measurements/{id}/task`):
 - `body="recording"`: the subject's `segments_m` are the recording's own segment lengths, the
   mean joint-centre distances over the lift phase (`segment_lengths_m`; needs `points`, stature
   and mass).
+With both ends observed the task's objective is `"calibrated"` (ENDS_GIVEN_OBJECTIVE; an
+`objective` among the options overrides it): the default's placement and limit terms exist to
+choose the lift-off and placement postures, which are then given, and between given ends the
+calibrated weights follow the Millard recordings closest, held out (docs/measurements.md,
+"Observed postures on the Millard trials").
 
 A task is refused (ExtractionError, naming the field) when the lift phase lasts less than
 0.2 s or more than 30 s (a sampling glitch or a recording that is not one lift), when the wrist
@@ -56,6 +61,8 @@ LIFT_MIN_S, LIFT_MAX_S = 0.2, 30.0
 # the default tolerance first; wider ones for recordings whose joint centres vary along a segment
 POSTURE_TOLERANCES_DEG = (1.0, 2.0, 3.0, 5.0)
 MIN_TRAVEL_M = 0.02  # twice RISE_M: a wrist that ends closer to its start did not carry the box anywhere
+# the objective of a task extracted with both ends observed (extract_task; docs/measurements.md)
+ENDS_GIVEN_OBJECTIVE = "calibrated"
 
 
 class ExtractionError(ValueError):
@@ -186,6 +193,8 @@ def extract_task(m: MeasuredLift, phase: LiftPhase | None = None, *, postures: t
         pass
     if postures:
         task["postures"] = recorded_postures(m, phase, tuple(postures))
+    if {"start", "end"} <= set(postures):  # both ends observed: the objective shapes only the path
+        task["objective"] = ENDS_GIVEN_OBJECTIVE
     if body == "recording":
         if not isinstance(task["subject"], dict):
             raise ExtractionError.of("subject", "subject.stature_m and subject.mass_kg are needed to scale a recording's body")

@@ -1356,7 +1356,7 @@ export interface components {
         TaskOptions: {
             /**
              * Postures
-             * @description the ends whose recorded joint angles go into the task's postures
+             * @description the ends whose recorded joint angles go into the task's postures; with both, the task's objective is "calibrated" (docs/measurements.md, "Task extraction")
              */
             postures?: ("start" | "end")[];
             /**

@@ -4,7 +4,11 @@
 
 Writes docs/posture-default.svg and docs/posture-seed.svg (stick figures from the result's
 `trajectory.points`, the box from `trajectory.box_corners`, the floor at −ankle_height, at 7
-evenly spaced times) and prints the key numbers quoted in README.md and docs/engine.md.
+evenly spaced times) and prints the key numbers quoted in README.md and docs/engine.md. Also
+writes docs/posture-millard-stoop1.svg: Millard 2017's stoop1 as recorded (its inverse
+kinematics on the task's body, measure/motion.py), then predicted from the task that
+`POST /measurements/{id}/task` makes with `{"postures": ["start", "end"], "body": "recording"}`,
+the same with `"objective": "human_lift"`, and with nothing observed (docs/measurements.md).
 """
 
 from __future__ import annotations
@@ -85,6 +89,29 @@ def main() -> None:
         r = solve_task(task)
         (out / f"posture-{name}.svg").write_text(strip_svg(r, title))
         print(f"{name}: {key_numbers(r)}")
+    (out / "posture-millard-stoop1.svg").write_text(millard_strips())
+
+
+def millard_strips() -> str:
+    """Recorded and predicted stoop1, four strips stacked in one SVG."""
+    from liftsim.measure import from_json
+    from liftsim.measure.motion import measured_result
+    from liftsim.measure.task import extract_task, lift_phase
+
+    m = from_json((Path(__file__).resolve().parent / "data" / "millard2017" / "stoop1.json").read_text())
+    ph = lift_phase(m)
+    ends = extract_task(m, ph, postures=("start", "end"), body="recording")
+    strips = [strip_svg(measured_result(m, ends, ph.window), "Millard 2017 stoop1, as recorded"),
+              strip_svg(solve_task(ends), "predicted, start and end observed (the extracted task: calibrated)"),
+              strip_svg(solve_task({**ends, "objective": "human_lift"}), "predicted, start and end observed, human_lift"),
+              strip_svg(solve_task(extract_task(m, ph, body="recording")), "predicted, nothing observed (default)")]
+    sizes = [(float(s.split('width="')[1].split('"')[0]), float(s.split('height="')[1].split('"')[0])) for s in strips]
+    width, y, body = max(w for w, _ in sizes), 0.0, []
+    for s, (_, h) in zip(strips, sizes):
+        body.append(f'<g transform="translate(0,{y:.0f})">{s}</g>')
+        y += h
+    return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0f}" height="{y:.0f}" font-family="sans-serif" '
+            f'font-size="11">' + "".join(body) + "</svg>")
 
 
 if __name__ == "__main__":

@@ -43,11 +43,19 @@ browser:
 run: setup
 	$(BIN)/liftsim run
 
+# Tests run on TEST_WORKERS pytest-xdist processes (`make test TEST_WORKERS=0` for one process).
+# Most of the slow tests wait on other processes (live server, workers, Chromium), so two
+# processes on a two-core machine finish the suite in about two thirds of the time. --dist loadfile keeps
+# each test file on one process: its module-scoped fixtures (solved tasks, a live service, a
+# browser) are built once, not once per process.
+TEST_WORKERS ?= 2
+PYTEST := $(BIN)/python -m pytest -n $(TEST_WORKERS) --dist loadfile
+
 test: setup
-	$(BIN)/python -m pytest tests
+	$(PYTEST) tests
 
 test-fast: setup
-	$(BIN)/python -m pytest tests -m "not slow"
+	$(PYTEST) tests -m "not slow"
 
 openapi: $(STAMP_PY)
 	$(BIN)/liftsim openapi -o openapi.yaml

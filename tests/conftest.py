@@ -15,6 +15,24 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # `import _live`, `import _procs`, `import _constraint_check`
 
 PG_ENV = "LIFTSIM_TEST_POSTGRES_URL"
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_collection_modifyitems(items) -> None:
+    """Every test under its own node id. schemathesis names its per-operation tests
+    `test_x[GET /api/v1/health]`, but under pytest 9.2 they all get the node id `...::test_x`, and
+    pytest-xdist's --dist loadfile (`make test`) keys its work queue by node id: of 36 fuzzed
+    operations it would run one. So such items get their name as their id, and any id still
+    shared is an error rather than tests silently not run."""
+    from collections import Counter
+
+    counts = Counter(item.nodeid for item in items)
+    for item in items:
+        if counts[item.nodeid] > 1 and not item.nodeid.endswith("::" + item.name):
+            item._id = item.id.parse(f"{item.parent.nodeid}::{item.name}")
+    shared = [nodeid for nodeid, n in Counter(item.nodeid for item in items).items() if n > 1]
+    if shared:
+        raise pytest.UsageError(f"tests sharing a node id (pytest-xdist would run one of each): {shared}")
 PG_SKIP_REASON = f"PostgreSQL tests need {PG_ENV} (e.g. postgresql+psycopg://root@127.0.0.1:5432/test)"
 
 

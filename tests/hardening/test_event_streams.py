@@ -80,11 +80,12 @@ def test_open_streams_share_one_change_feed(sqlite_url: str) -> None:
         subs = [feed.subscribe(job_id) for job_id in ids]
         firsts = await asyncio.gather(*(sub.next(5.0) for sub in subs))
         await asyncio.sleep(0.5)
-        polls = feed.polls
+        poller = feed._task
         for sub in subs:
             sub.close()
-        await asyncio.sleep(0.2)
-        return polls, firsts, feed
+        # the poller ends once nothing is watched; a poll in flight at the close is counted first
+        await asyncio.wait_for(poller, 5.0)
+        return feed.polls, firsts, feed
 
     polls, firsts, feed = asyncio.run(scenario())
     assert firsts == [("queued", None)] * 100

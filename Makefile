@@ -45,7 +45,7 @@ run: setup
 
 # Tests run on TEST_WORKERS pytest-xdist processes (`make test TEST_WORKERS=0` for one process).
 # Most of the slow tests wait on other processes (live server, workers, Chromium), so two
-# processes on a two-core machine finish the suite in about half the time. --dist loadfile keeps
+# processes on a two-core machine finish the suite in about two thirds of the time. --dist loadfile keeps
 # each test file on one process: its module-scoped fixtures (solved tasks, a live service, a
 # browser) are built once, not once per process.
 TEST_WORKERS ?= 2

@@ -33,6 +33,31 @@ def pytest_collection_modifyitems(items) -> None:
     shared = [nodeid for nodeid, n in Counter(item.nodeid for item in items).items() if n > 1]
     if shared:
         raise pytest.UsageError(f"tests sharing a node id (pytest-xdist would run one of each): {shared}")
+# Playwright's default wait for a page action or navigation (30 s) is too short when two test
+# processes, their live services and Chromium share two cores (`make test`): a UI waiting for its
+# solver then times out although nothing is wrong. Every page the tests open waits up to this.
+BROWSER_WAIT_MS = 90_000
+
+
+def pytest_configure(config) -> None:
+    try:
+        from playwright.sync_api import Browser, BrowserContext
+    except ImportError:  # no browser tests without playwright
+        return
+
+    def waiting(new_page):
+        def new_page_with_wait(self, *args, **kwargs):
+            page = new_page(self, *args, **kwargs)
+            page.set_default_timeout(BROWSER_WAIT_MS)
+            return page
+        return new_page_with_wait
+
+    for cls in (Browser, BrowserContext):
+        if not getattr(cls.new_page, "_liftsim_wait", False):
+            cls.new_page = waiting(cls.new_page)
+            cls.new_page._liftsim_wait = True
+
+
 PG_SKIP_REASON = f"PostgreSQL tests need {PG_ENV} (e.g. postgresql+psycopg://root@127.0.0.1:5432/test)"
 
 

@@ -30,6 +30,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "tests"))
+sys.path.insert(0, str(HERE))
 
 from liftsim.measure import from_json  # noqa: E402
 from liftsim.measure.compare import compare_lift  # noqa: E402
@@ -37,6 +38,7 @@ from liftsim.measure.task import extract_task, lift_phase  # noqa: E402
 from liftsim.problem.errors import SolveFailed  # noqa: E402
 from liftsim.solve import solve_task  # noqa: E402
 from solve.test_human_posture import LIFTS  # noqa: E402
+from study_objective import posture_checks  # noqa: E402
 
 MILLARD = {f"stoop{n}": HERE / "data" / "millard2017" / f"stoop{n}.json" for n in (1, 2, 3)}
 PLACEMENT = (0.5, 1.0, 2.0)
@@ -45,18 +47,17 @@ ACCEL = (1e-4, 3e-4, 1e-3)
 
 
 def posture_failures(r: dict) -> list[str]:
-    """The checks of tests/solve/test_human_posture.py that `r` fails (surfaces: the solve holds them)."""
-    a, t = r["trajectory"]["joint_angles_deg"], np.asarray(r["trajectory"]["t"])
-    k, h = np.asarray(a["knee"]), np.asarray(a["hip"])
+    """The checks of tests/solve/test_human_posture.py that `r` fails, on the numbers
+    bench/study_objective.py reads off a result (surfaces: the solve holds them)."""
+    c = posture_checks(r)
     out = []
-    if k[0] < 20.0 or h[0] > r["model"]["joint_ranges_deg"]["hip"][1] - 5.0:
-        out.append(f"lift-off stoop (knee {k[0]:.0f}, hip {h[0]:.0f})")
-    if k[-1] > 30.0 or h[-1] > 70.0:
-        out.append(f"placement knee {k[-1]:.0f}, hip {h[-1]:.0f}")
-    if np.max(k - np.minimum.accumulate(k)) > 10.0:
+    if c["knee0"] < 20.0 or c["hip0"] > r["model"]["joint_ranges_deg"]["hip"][1] - 5.0:
+        out.append(f"lift-off stoop (knee {c['knee0']:.0f}, hip {c['hip0']:.0f})")
+    if c["knee1"] > 30.0 or c["hip1"] > 70.0:
+        out.append(f"placement knee {c['knee1']:.0f}, hip {c['hip1']:.0f}")
+    if c["rebend"] > 10.0:
         out.append("knee re-bends")
-    mid, total = int(np.searchsorted(t, t[-1] / 2)), k[0] - k[-1]
-    if total <= 0 or k[0] - k[mid] < 0.5 * total:
+    if not c["half"] >= 0.5:  # nan: the knee does not extend
         out.append("knee extension late")
     return out
 

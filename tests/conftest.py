@@ -15,6 +15,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # `import _live`, `import _procs`, `import _constraint_check`
 
 PG_ENV = "LIFTSIM_TEST_POSTGRES_URL"
+PG_SKIP_REASON = f"PostgreSQL tests need {PG_ENV} (e.g. postgresql+psycopg://root@127.0.0.1:5432/test)"
 
 
 @pytest.hookimpl(trylast=True)
@@ -33,6 +34,8 @@ def pytest_collection_modifyitems(items) -> None:
     shared = [nodeid for nodeid, n in Counter(item.nodeid for item in items).items() if n > 1]
     if shared:
         raise pytest.UsageError(f"tests sharing a node id (pytest-xdist would run one of each): {shared}")
+
+
 # Playwright's default wait for a page action or navigation (30 s) is too short when two test
 # processes, their live services and Chromium share two cores (`make test`): a UI waiting for its
 # solver then times out although nothing is wrong. Every page the tests open waits up to this.
@@ -57,8 +60,6 @@ def pytest_configure(config) -> None:
             cls.new_page = waiting(cls.new_page)
             cls.new_page._liftsim_wait = True
 
-
-PG_SKIP_REASON = f"PostgreSQL tests need {PG_ENV} (e.g. postgresql+psycopg://root@127.0.0.1:5432/test)"
 
 
 def _fresh_pg_schema() -> tuple[str, str]:

@@ -61,7 +61,6 @@ def pytest_configure(config) -> None:
             cls.new_page._liftsim_wait = True
 
 
-
 def _fresh_pg_schema() -> tuple[str, str]:
     """(url whose search_path is a new empty schema, schema name)."""
     import sqlalchemy as sa

@@ -18,16 +18,20 @@ ENV PYTHONDONTWRITEBYTECODE=1 \
 WORKDIR /app
 # Dependencies are pinned (==) in pyproject.toml; wheels exist for casadi, numpy, scipy and
 # psycopg[binary] on manylinux, so no compiler is needed to install them. The C compiler is
-# for the engine: where one exists, the collocation stages are compiled to C once per container
-# (backend/liftsim/transcription/native.py, ~10 s of CPU) and a fine grid solves ~3x faster;
-# without it they run interpreted, with the same results.
+# for the engine: its functions are compiled to C here, at build time (`liftsim compile`,
+# backend/liftsim/transcription/native.py), into LIFTSIM_COMPILED_DIR; a default solve then takes
+# about 0.15 s instead of 0.4 s and a fine collocation grid ~3x less. Anything else the
+# containers meet is compiled there in the background; without a compiler, interpreted, with
+# the same results.
 RUN apt-get update && apt-get install -y --no-install-recommends gcc libc6-dev && rm -rf /var/lib/apt/lists/*
 COPY backend/ /app/backend/
 RUN pip install /app/backend
 COPY --from=frontend /src/frontend/dist /app/frontend/dist
 ENV LIFTSIM_FRONTEND_DIST=/app/frontend/dist
-RUN useradd --create-home --uid 10001 liftsim && mkdir -p /app/data && chown liftsim /app/data
+ENV LIFTSIM_COMPILED_DIR=/app/compiled
+RUN useradd --create-home --uid 10001 liftsim && mkdir -p /app/data /app/compiled && chown liftsim /app/data /app/compiled
 USER liftsim
+RUN liftsim compile --collocation
 EXPOSE 8000
 # Overridden per service in docker-compose.yml; the default is the API.
 CMD ["liftsim", "serve", "--host", "0.0.0.0", "--port", "8000"]

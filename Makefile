@@ -7,9 +7,9 @@ STAMP_PY := $(VENV)/.stamp-backend
 STAMP_FE := frontend/dist/.stamp-frontend
 FRONTEND_SRC := $(shell find openapi.yaml frontend/src frontend/index.html frontend/package.json frontend/package-lock.json frontend/tsconfig.json frontend/vite.config.ts 2>/dev/null)
 
-.PHONY: setup run test test-fast openapi bench browser clean
+.PHONY: setup run test test-fast openapi bench browser compiled clean
 
-setup: $(STAMP_PY) $(STAMP_FE) browser
+setup: $(STAMP_PY) $(STAMP_FE) browser compiled
 
 $(BIN)/python:
 	@$(PY) -c 'import sys; assert sys.version_info >= (3, 11), "LiftSim needs Python 3.11+, found " + sys.version' 
@@ -29,8 +29,9 @@ $(STAMP_FE): $(FRONTEND_SRC)
 	fi
 
 # Browser tests drive Debian's Chromium (Playwright cannot download its own browser here);
-# the curl example uses curl and jq. Installed from Debian when missing.
-SYSTEM_PKGS := chromium:chromium jq:jq curl:curl
+# the curl example uses curl and jq; the engine compiles its functions with the C compiler
+# (without one it runs interpreted: same results, slower). Installed from Debian when missing.
+SYSTEM_PKGS := chromium:chromium jq:jq curl:curl cc:gcc
 browser:
 	@missing=""; for pc in $(SYSTEM_PKGS); do command -v $${pc%%:*} >/dev/null 2>&1 || missing="$$missing $${pc##*:}"; done; \
 	if [ -n "$$missing" ]; then \
@@ -39,6 +40,11 @@ browser:
 	    (apt-get update -qq || true) && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
 	  else echo "note: missing$$missing and no root to install them; the browser/curl tests will fail"; fi; \
 	fi
+
+# The engine's functions compiled to C once per machine (~/.cache/liftsim/compiled, about 20 s
+# the first time, a second after), so the first solves are already the fast ones.
+compiled: $(STAMP_PY) browser
+	@$(BIN)/liftsim compile || true
 
 run: setup
 	$(BIN)/liftsim run

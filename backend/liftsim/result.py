@@ -8,6 +8,9 @@ solver's own constraint vector, with the exact (non-smoothed) collision test.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
+import casadi as ca
 import numpy as np
 
 from liftsim.model import dynamics as dyn
@@ -16,36 +19,47 @@ from liftsim.model.blocks import model_block, series, trajectory_block
 from liftsim.model.body import JOINTS
 from liftsim.problem import constraints as con
 from liftsim.problem.task import normalise_task
+from liftsim.transcription import native
 
 N_SAMPLES = 121
 ACTIVE_TOL_REL = 1e-3  # a limit is "active" within 0.1 % of its magnitude
 
 
-_MAPPED: dict[tuple[str, int], object] = {}
+_MAPPED: dict[int, object] = {}
 
 
-def _map(f, n):
-    """f.map(n), built once per (function, n): the engine's Functions are module singletons."""
-    key = (f.name(), n)
-    if key not in _MAPPED:
-        _MAPPED[key] = f.map(n)
-    return _MAPPED[key]
+@lru_cache
+def _evaluator():
+    """Everything `evaluate` returns at one sample, as one SX Function of (q, q̇, q̈, body, box
+    mass, grip), compiled to C where a library of it is cached (transcription/native.py; compiled
+    in the background the first time): the result and constraint generation evaluate it on a
+    few hundred samples per solve."""
+    q, qd, qdd = (ca.SX.sym(n, 5) for n in ("q", "qd", "qdd"))
+    p, m_box, grip = ca.SX.sym("p", dyn.inverse_dynamics.numel_in(3)), ca.SX.sym("m_box"), ca.SX.sym("grip", 2)
+    zero = ca.SX.zeros(5)
+    outs = [dyn.inverse_dynamics(q, qd, qdd, p, m_box) + dyn.grip_torques(q, qd, qdd, p, m_box, grip),
+            dyn.gravity_torques(q, p, m_box) + dyn.grip_torques(q, zero, zero, p, m_box, grip),
+            kin.joint_positions(q, p), kin.segment_coms(q, p), kin.segment_angles(q), kin.whole_body_com(q, p)]
+    f = ca.Function("result_evaluate", [q, qd, qdd, p, m_box, grip], outs)
+    return native.compiled("result_evaluate", {"f": f}, background=True)["f"]
+
+
+def _mapped(n):
+    """The evaluator mapped over n samples, built once per n."""
+    if n not in _MAPPED:
+        _MAPPED[n] = _evaluator().map(n)
+    return _MAPPED[n]
 
 
 def evaluate(q, qd, qdd, p_body, m_box, grip=(0.0, 0.0)) -> dict:
     """Batch evaluation on (n, 5) arrays: torques, static torques, points, COMs, angles. The
     torques hold the box at `grip` from the wrist (model/dynamics.py grip_torques)."""
     n = q.shape[0]
-    Q, Qd, Qdd = q.T, qd.T, qdd.T
-    zero = np.zeros_like(Q)
-    g_map = _map(dyn.grip_torques, n)
-    tau = np.asarray(_map(dyn.inverse_dynamics, n)(Q, Qd, Qdd, p_body, m_box) + g_map(Q, Qd, Qdd, p_body, m_box, grip)).T
-    tau_s = np.asarray(_map(dyn.gravity_torques, n)(Q, p_body, m_box) + g_map(Q, zero, zero, p_body, m_box, grip)).T
-    pts = np.asarray(_map(kin.joint_positions, n)(Q, p_body)).reshape(2, 6, n, order="F")
-    coms = np.asarray(_map(kin.segment_coms, n)(Q, p_body)).reshape(2, 6, n, order="F")
-    phi = np.asarray(_map(kin.segment_angles, n)(Q)).T
-    com = np.asarray(_map(kin.whole_body_com, n)(Q, p_body)).T
-    return {"tau": tau, "tau_static": tau_s, "points": pts, "coms": coms, "phi": phi, "com": com}
+    tau, tau_s, pts, coms, phi, com = _mapped(n)(q.T, qd.T, qdd.T, p_body, m_box, ca.DM(grip))
+    return {"tau": np.asarray(tau).T, "tau_static": np.asarray(tau_s).T,
+            "points": np.asarray(pts).reshape(2, 6, n, order="F"),
+            "coms": np.asarray(coms).reshape(2, 6, n, order="F"),
+            "phi": np.asarray(phi).T, "com": np.asarray(com).T}
 
 
 def constraint_report(rt, q_nodes, tau_nodes, qd_nodes, qdd_nodes) -> dict:

@@ -145,6 +145,10 @@ def test_dockerfile_builds_frontend_and_backend() -> None:
     # a non-editable install cannot find the UI relative to the package: the image says where
     dest = re.search(rf"COPY --from={node_stage} \S+ (\S+)", text).group(1)
     assert re.search(rf"^ENV LIFTSIM_FRONTEND_DIST={re.escape(dest)}$", text, flags=re.M)
+    # the engine's functions are compiled at build time, as the runtime user, where the image says
+    compiled_dir = re.search(r"^ENV LIFTSIM_COMPILED_DIR=(\S+)$", text, flags=re.M).group(1)
+    assert re.search(rf"chown liftsim .*{re.escape(compiled_dir)}", text)
+    assert text.index("USER liftsim") < text.index("RUN liftsim compile") and "gcc" in text
     # every local path the Dockerfile copies exists in the repository
     for src in re.findall(r"^COPY (?!--from)(.+) \S+$", text, flags=re.M):
         for path in src.split():

@@ -8,6 +8,7 @@ import pytest
 
 from liftsim.problem.resolved import resolve
 from liftsim.problem.task import SEED_TASK
+from liftsim.transcription import local as local_module
 from liftsim.transcription import paper
 from liftsim.transcription.local import LocalCalls
 
@@ -20,9 +21,18 @@ def _ad(oracle: ca.Function) -> dict[str, ca.Function]:
                                          {"gamma": ["f", "g"]})}
 
 
+@pytest.fixture
+def interpreted(monkeypatch):
+    """The per-call Functions as SX, not the compiled libraries (transcription/native.py), whose
+    Functions CasADi differentiates only once: the written-out NLP's Hessian needs two. The
+    compiled ones are checked against these in test_native.py."""
+    monkeypatch.setenv("LIFTSIM_COMPILE", "0")
+    monkeypatch.setattr(local_module, "_BUILT", {})
+
+
 @pytest.mark.parametrize("kwargs", [{"tma_constraint": True}, {"dense_limits": True}, {"n_slots": 4}],
                          ids=["tma", "dense", "slots"])
-def test_paper_derivatives_equal_those_of_the_written_out_nlp(kwargs):
+def test_paper_derivatives_equal_those_of_the_written_out_nlp(kwargs, interpreted):
     built = paper.Paper(**kwargs)
     rt = resolve(SEED_TASK)
     P = built.full_params(rt.P, [0.12, 0.61])  # two slots in use (no slots: P itself)

@@ -1,4 +1,4 @@
-"""`liftsim` command line (docs/contract.md, "CLI"): solve.py, sweep.py, calibrate.py and service.py hold the
+"""`liftsim` command line (docs/contract.md, "CLI"): solve.py, sweep.py, calibrate.py, compile.py and service.py hold the
 sub-commands. Each is imported when it runs, so `liftsim serve` never loads the engine and
 `liftsim example-task` answers at once."""
 
@@ -30,6 +30,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--max-evals", type=int, default=40, help="loss evaluations (Nelder-Mead)")
     p.add_argument("--folds", action="store_true", help="also cross-validate (one subject, or one trial, out)")
     p.add_argument("-o", "--output", help="write the fit (JSON) here")
+
+    p = sub.add_parser("compile", help="compile the engine's functions to C now (else the first solves run interpreted)")
+    p.add_argument("--collocation", action="store_true", help="also the collocation stages")
 
     p = sub.add_parser("serve", help="API + UI")
     p.add_argument("--host", default=None)
@@ -68,6 +71,10 @@ def main(argv: list[str] | None = None) -> int:
         from liftsim.cli.calibrate import calibrate_command
 
         return calibrate_command(args)
+    if args.command == "compile":
+        from liftsim.cli.compile import compile_command
+
+        return compile_command(args)
     if args.command in ("serve", "worker", "run", "migrate", "openapi"):
         from liftsim.cli import service
 

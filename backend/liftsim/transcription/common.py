@@ -38,9 +38,9 @@ class ProgressCallback(ca.Callback):
 
     One instance lives with each compiled solver; `progress`, `lbg`, `ubg` are set per solve."""
 
-    def __init__(self, name: str, nx: int, ng: int, np_: int):
+    def __init__(self, name: str, ng: int):
         ca.Callback.__init__(self)
-        self.nx, self.ng, self.np_ = nx, ng, np_
+        self.ng = ng
         self.progress: Callable[[dict], None] | None = None
         self.lbg = np.zeros(ng)
         self.ubg = np.zeros(ng)
@@ -60,15 +60,13 @@ class ProgressCallback(ca.Callback):
         return "ret"
 
     def get_sparsity_in(self, i):
+        # only f and g are read: the other inputs are given no room, so no copy of x and of the
+        # multipliers is made for the callback at every iteration
         n = ca.nlpsol_out(i)
         if n == "f":
             return ca.Sparsity.scalar()
-        if n in ("x", "lam_x"):
-            return ca.Sparsity.dense(self.nx)
-        if n in ("g", "lam_g"):
+        if n == "g":
             return ca.Sparsity.dense(self.ng)
-        if n == "lam_p":
-            return ca.Sparsity.dense(self.np_)
         return ca.Sparsity(0, 0)
 
     def eval(self, arg):
@@ -156,7 +154,7 @@ class Transcription:
         self.constraints = constraints
         self.g_blocks = constraints.slices()
         self.nx, self.ng = x.shape[0], g.shape[0]
-        self.callback = ProgressCallback(f"{name}_cb", self.nx, self.ng, p.shape[0])
+        self.callback = ProgressCallback(f"{name}_cb", self.ng)
         opts = dict(IPOPT_OPTIONS, iteration_callback=self.callback, **(options or {}))
         self.solver = ca.nlpsol(name, "ipopt", {"x": x, "p": p, "f": f, "g": g}, opts)
         self.build_time_s = time.perf_counter() - t0

@@ -18,9 +18,12 @@ seconds of symbolic work per build.
 
 from __future__ import annotations
 
+import hashlib
+
 import casadi as ca
 import numpy as np
 
+from liftsim.transcription import native
 from liftsim.transcription.mapped import assemble
 
 _BUILT: dict[tuple, dict] = {}
@@ -33,7 +36,9 @@ def _pattern_key(sp: ca.Sparsity) -> tuple:
 def _group_functions(fn: ca.Function, local: tuple[int, ...], sp_a: ca.Sparsity) -> dict:
     """value, Jacobian nonzeros and Lagrangian-Hessian nonzeros (upper triangle) of `fn` as
     functions of (x_loc, a, b, the other inputs[, μ]) with w = A x_loc + b, A = Sparsity sp_a
-    with nonzeros a; built once per process."""
+    with nonzeros a; built once per process, compiled to C where a library of them is cached
+    (transcription/native.py; compiled in the background the first time, so that no solve waits
+    for the compiler)."""
     key = (id(fn), local, _pattern_key(sp_a))
     if key in _BUILT:
         return _BUILT[key]
@@ -47,10 +52,13 @@ def _group_functions(fn: ca.Function, local: tuple[int, ...], sp_a: ca.Sparsity)
     H = ca.triu(ca.mtimes([A.T, ca.hessian(ca.dot(mu, y), w)[0], A]))
     y, J, H = ca.substitute([y, J, H], [w], [ca.mtimes(A, x_loc) + b])
     base = [x_loc, a, b] + [ins[i] for i in range(fn.n_in()) if i not in local]
-    n = f"{fn.name()}_x{len(_BUILT)}"
-    out = {"value": ca.Function(f"{n}_value", base, [y]),
-           "jac": ca.Function(f"{n}_jac", base, [J.nz[:]]), "jac_sp": J.sparsity(),
-           "hess": ca.Function(f"{n}_hess", base + [mu], [H.nz[:]]), "hess_sp": H.sparsity(), "fn": fn}
+    # named by what they are, not by build order, so every process finds the same library
+    n = f"{fn.name()}_{hashlib.sha256(repr((local, key[2])).encode()).hexdigest()[:8]}"
+    fns = {"value": ca.Function(f"{n}_value", base, [y]), "jac": ca.Function(f"{n}_jac", base, [J.nz[:]]),
+           "hess": ca.Function(f"{n}_hess", base + [mu], [H.nz[:]])}
+    # the NLP's gradient of f differentiates the cost calls' values once (reverse mode)
+    out = {**native.compiled(n, fns, differentiable=("value",), background=True),
+           "jac_sp": J.sparsity(), "hess_sp": H.sparsity(), "fn": fn}
     _BUILT[key] = out
     return out
 

@@ -9,9 +9,17 @@ expression graphs, the CasADi version and the compiler flags), so only the first
 machine to meet them pays the C compiler (~10 s of CPU for the collocation stages); any change
 to the model or the constraints changes the hash, so a stale library is never loaded.
 
+A caller that must not wait for the compiler (the paper transcription's per-call Functions,
+whose first compile takes 20-50 s of CPU while a cold solve takes about one second) asks with
+`background=True`: where the library is missing, its Functions are handed, serialised, to a
+detached process that compiles them (one such process at a time on a machine, at low priority)
+and the interpreted Functions are returned at once; the next process loads the library.
+`liftsim compile` (run by `make setup` and by the Docker build) compiles them beforehand.
+
 Without a C compiler (`cc`, or $CC), with LIFTSIM_COMPILE=0, or if the compiler fails, the
-Functions are returned as given (interpreted): the same results, slower. LIFTSIM_COMPILED_DIR
-moves the cache.
+Functions are returned as given (interpreted): the same results, slower. LIFTSIM_COMPILE=wait
+compiles what `background=True` would leave to the detached process, in the calling process.
+LIFTSIM_COMPILED_DIR moves the cache.
 """
 
 from __future__ import annotations
@@ -19,9 +27,12 @@ from __future__ import annotations
 import hashlib
 import logging
 import os
+import json
 import shutil
 import subprocess
+import sys
 import tempfile
+import time
 from pathlib import Path
 
 import casadi as ca
@@ -33,23 +44,91 @@ FLAGS = ["-O1", "-fPIC", "-shared", "-ffp-contract=off"]
 log = logging.getLogger(__name__)
 
 
-def compiled(name: str, fns: dict[str, ca.Function], differentiable: tuple[str, ...] = ()) -> dict[str, ca.Function]:
+STALE_JOB_S = 1800.0  # a background job file older than this is from a compile that died
+_SPAWNED = False  # this process has started its compiler process
+
+
+def compiled(name: str, fns: dict[str, ca.Function], differentiable: tuple[str, ...] = (),
+             background: bool = False) -> dict[str, ca.Function]:
     """SX Functions `fns` from one compiled library (same names, inputs and outputs), or `fns`
-    itself where nothing can be compiled. The library also holds the first-order reverse
-    derivative of each Function named in `differentiable`, which CasADi finds by its name
-    ("adj1_" + name): those can be differentiated once, the others not at all."""
+    itself where nothing can be compiled (yet: `background`, see the module doc). The library
+    also holds the first-order reverse derivative of each Function named in `differentiable`,
+    which CasADi finds by its name ("adj1_" + name): those can be differentiated once, the
+    others not at all."""
     cc = shutil.which(os.environ.get("CC", "cc"))
-    if cc is None or os.environ.get("LIFTSIM_COMPILE", "1") == "0":
+    mode = os.environ.get("LIFTSIM_COMPILE", "1")
+    if cc is None or mode == "0":
         return fns
-    key = [f.serialize() for f in fns.values()] + [ca.__version__, *FLAGS, *differentiable]
+    serialised = {k: f.serialize() for k, f in fns.items()}
+    key = list(serialised.values()) + [ca.__version__, *FLAGS, *differentiable]
     library = CACHE_DIR / f"{name}_{hashlib.sha256(' '.join(key).encode()).hexdigest()[:24]}.so"
     if not library.exists():
+        if background and mode != "wait":
+            if not library.with_suffix(".failed").exists():  # a compile that failed is not retried
+                _compile_later(cc, name, serialised, differentiable, library)
+            return fns
         try:
             _compile(cc, _source(name, fns, differentiable), library)
         except (OSError, subprocess.SubprocessError) as exc:
             log.warning("compiling %s failed (%s); its Functions stay interpreted", name, exc)
             return fns
     return {k: ca.external(f.name(), str(library)) for k, f in fns.items()}
+
+
+def _compile_later(cc: str, name: str, serialised: dict[str, str], differentiable: tuple[str, ...],
+                   library: Path) -> None:
+    """Hand the compile of `library` to a detached process (`python -m liftsim.transcription.native
+    CACHE_DIR`): a job file, created exclusively (many processes meeting the same missing library
+    queue it once), and one compiler process per process that queued or met a job; the compiler
+    processes take the jobs one at a time."""
+    job = library.with_suffix(".job")
+    try:
+        library.parent.mkdir(parents=True, exist_ok=True)
+        if job.exists() and time.time() - job.stat().st_mtime > STALE_JOB_S:
+            job.unlink(missing_ok=True)
+        with open(job, "x") as fh:
+            json.dump({"cc": cc, "name": name, "functions": serialised, "differentiable": list(differentiable),
+                       "library": str(library)}, fh)
+    except FileExistsError:
+        pass  # queued by another process; its compiler may have died, so start one here too
+    except OSError as exc:
+        log.warning("cannot queue the compile of %s (%s); its Functions stay interpreted", name, exc)
+        return
+    global _SPAWNED
+    if _SPAWNED:  # this process's compiler process takes every job in the directory
+        return
+    try:
+        subprocess.Popen([sys.executable, "-m", "liftsim.transcription.native", str(library.parent)],
+                         stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                         start_new_session=True)
+        _SPAWNED = True
+    except OSError as exc:
+        log.warning("cannot start the compile of %s (%s); its Functions stay interpreted", name, exc)
+
+
+def run_jobs(directory: Path) -> None:
+    """The detached compiler process: one at a time on the machine (a lock in the cache
+    directory), at low priority, it compiles the libraries of every job file there, oldest first,
+    until none is left. A job file goes when its library is in place, or when the compile failed
+    (then a `.failed` file beside it keeps later processes from trying again)."""
+    import fcntl
+
+    os.nice(10)
+    with open(directory / ".compile.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        while jobs := sorted(directory.glob("*.job"), key=lambda p: p.stat().st_mtime):
+            job = jobs[0]
+            try:
+                spec = json.loads(job.read_text())
+                library = Path(spec["library"])
+                if not library.exists():
+                    fns = {k: ca.Function.deserialize(v) for k, v in spec["functions"].items()}
+                    _compile(spec["cc"], _source(spec["name"], fns, tuple(spec["differentiable"])), library)
+            except Exception as exc:  # noqa: BLE001 - any failure: interpreted from now on, said once
+                log.warning("compiling %s failed (%s)", job.stem, exc)
+                job.with_suffix(".failed").touch()
+            finally:
+                job.unlink(missing_ok=True)
 
 
 def _source(name: str, fns: dict[str, ca.Function], differentiable: tuple[str, ...]) -> str:
@@ -72,3 +151,7 @@ def _compile(cc: str, source: str, library: Path) -> None:
         subprocess.run([cc, *FLAGS, str(c_file), "-o", str(so_file), "-lm"], check=True, capture_output=True,
                        timeout=600)
         os.replace(so_file, library)
+
+
+if __name__ == "__main__":
+    run_jobs(Path(sys.argv[1]))

@@ -22,9 +22,9 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from liftsim.model.dynamics import grip_torques, inverse_dynamics
 from liftsim.problem import constraints as con
 from liftsim.problem import objectives as obj
+from liftsim.result import evaluate_task
 from liftsim.transcription.common import Constraints, Transcription, ik_pairs_lazy, via_postures
 from liftsim.transcription.local import LocalCalls
 
@@ -34,9 +34,12 @@ CHECKS_PER_INTERVAL = 3  # limit_checks "dense": extra torque/ROM/collision chec
 # check-slot margins (limit_checks "adaptive"): torque 0.2 % inside its limit, angle 0.05° inside
 # its range, 0.5 mm of clearance
 SLOT_MARGINS = (2e-3, np.radians(0.05), 5e-4)
-SLOT_WARM_START_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-5,
-                           "ipopt.warm_start_bound_push": 1e-6, "ipopt.warm_start_mult_bound_push": 1e-6,
-                           "ipopt.warm_start_slack_bound_push": 1e-6}
+# the check-slot solvers re-solve from a converged solution and its multipliers: barrier and
+# pushes chosen on 20 random-suite lifts and the two posture-check lifts, checked on 20 others
+# (docs/engine.md, "Speed"; mu_init 1e-5 and pushes 1e-6 before)
+SLOT_WARM_START_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-4,
+                           "ipopt.warm_start_bound_push": 1e-4, "ipopt.warm_start_mult_bound_push": 1e-4,
+                           "ipopt.warm_start_slack_bound_push": 1e-4}
 KNOTS = np.linspace(0.0, 1.0, N_CONTROL)
 _H = KNOTS[1] - KNOTS[0]
 
@@ -63,10 +66,24 @@ def _knot_slopes() -> np.ndarray:
 _SLOPES = _knot_slopes()
 
 
+_BASES: dict[tuple[bytes, int], np.ndarray] = {}
+
+
 def spline_basis(s: np.ndarray, order: int) -> np.ndarray:
     """(len(s), 5) matrix B with q^(order)(s) = B @ control_points (normalised time s ∈ [0, 1];
-    cubic Hermite pieces with the clamped spline's knot slopes)."""
+    cubic Hermite pieces with the clamped spline's knot slopes). The bases of the sample grids
+    every solve uses again (the check and result samples) are kept."""
     s = np.atleast_1d(np.asarray(s, dtype=float))
+    key = (s.tobytes(), order)
+    if key not in _BASES:
+        if len(_BASES) > 256:
+            _BASES.clear()
+        _BASES[key] = _spline_basis(s, order)
+        _BASES[key].flags.writeable = False
+    return _BASES[key]
+
+
+def _spline_basis(s: np.ndarray, order: int) -> np.ndarray:
     i = np.clip(np.floor(s / _H).astype(int), 0, N_CONTROL - 2)
     t = (s - KNOTS[i]) / _H
     if order == 0:
@@ -288,11 +305,7 @@ class Paper(Transcription):
             Cn = via_postures(rt, qs, qe, KNOTS)
             x0 = np.r_[Cn.ravel(order="F"), np.zeros(5 * N_SEQUENCES)]
             qn, qdn, qddn = self.dense(x0, rt.P, self.node_times(x0, rt.P))
-            grip = (rt.task.grip.x, rt.task.grip.y)
-            taus = [np.asarray(inverse_dynamics(qn[j], qdn[j], qddn[j], rt.p_body, rt.task.box.mass)
-                               + grip_torques(qn[j], qdn[j], qddn[j], rt.p_body, rt.task.box.mass, grip)).ravel()
-                    for j in range(N_SEQUENCES)]
-            x0[5 * N_CONTROL:] = np.concatenate(taus)
+            x0[5 * N_CONTROL:] = evaluate_task(rt, qn, qdn, qddn)["tau"].ravel()  # ID + grip, node by node
             yield x0
 
     def node_times(self, x, P):

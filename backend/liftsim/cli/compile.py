@@ -11,11 +11,15 @@ interpreted, with the same results.
 from __future__ import annotations
 
 import os
+import shutil
 import sys
 import time
 
 
 def compile_command(args) -> int:
+    if shutil.which(os.environ.get("CC", "cc")) is None:
+        print("liftsim compile: no C compiler here (cc, or $CC); the engine runs interpreted", file=sys.stderr)
+        return 1
     os.environ["LIFTSIM_COMPILE"] = "wait"
     from liftsim import result, solve
     from liftsim.problem.task import SEED_PRESET_TASK, SEED_TASK, parse_task
@@ -32,7 +36,8 @@ def compile_command(args) -> int:
     made = sorted(set(native.CACHE_DIR.glob("*.so")) - before)
     have = sorted(native.CACHE_DIR.glob("*.so"))
     if not have:
-        print("liftsim compile: no C compiler works here (cc, or $CC); the engine runs interpreted", file=sys.stderr)
+        print(f"liftsim compile: {os.environ.get('CC', 'cc')} compiled nothing (see the warnings above); "
+              "the engine runs interpreted", file=sys.stderr)
         return 1
     print(f"liftsim compile: {len(made)} libraries compiled, {len(have)} in {native.CACHE_DIR} "
           f"({time.perf_counter() - t0:.1f} s; structures {', '.join(keys)})")

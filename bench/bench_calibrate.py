@@ -32,7 +32,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "backend"))
 
 from liftsim.calibrate import Trial, calibrate, leave_one_out  # noqa: E402
-from liftsim.calibrate.search import FREE  # noqa: E402
+from liftsim.calibrate.search import END_POSTURE_WEIGHT, FREE  # noqa: E402
 from liftsim.cli.calibrate import FitProgress  # noqa: E402
 from liftsim.measure import from_json  # noqa: E402
 from liftsim.measure.compare import compare_lift  # noqa: E402
@@ -125,7 +125,7 @@ def main() -> None:
     wall = time.perf_counter() - t0
     print(f"calibration on {len(trials)} trials, {len(full['log10_weights'])} free weights: wall {wall:.1f} s "
           f"(goal <= 120 s), {full['evaluations']} loss evaluations, {full['inner_solves']} inner solves "
-          f"({full['cold_inner_solves']} cold), loss {full['start_loss_deg']:.2f} -> {full['loss_deg']:.2f} deg")
+          f"({full['cold_inner_solves']} cold), loss (RMSE + {END_POSTURE_WEIGHT:g} x placement error) {full['start_loss_deg']:.2f} -> {full['loss_deg']:.2f} deg")
     print("  weights: " + ", ".join(f"{k} {v:.4g}" for k, v in full["weights"].items()))
     folds = leave_one_out(trials, free=free, max_evals=args.max_evals, workers=args.workers)
     for f in folds:

@@ -52,12 +52,15 @@ def predict(trial: Trial, weights: dict[str, float]) -> Prediction:
 
 
 def trial_error(trial: Trial, weights: dict[str, float]) -> dict[str, Any]:
-    """Per-segment RMSE (degrees) and its mean; or, where the solve fails, its status."""
+    """Per-segment RMSE (degrees) and its mean, and the RMS over the segments of the error at
+    placement (`end_deg`, the last sample); or, where the solve fails, its status."""
     p = predict(trial, weights)
     if not p.success:
         return {"failed": True, "status": p.status}
     r = segment_rmse_deg(p.phi_deg, trial.measured_phi_deg)
-    return {"failed": False, "per_segment_deg": dict(zip(SEGMENTS, map(float, r))), "mean_deg": float(r.mean())}
+    end = p.phi_deg[-1] - np.asarray(trial.measured_phi_deg)[-1]
+    return {"failed": False, "per_segment_deg": dict(zip(SEGMENTS, map(float, r))), "mean_deg": float(r.mean()),
+            "end_deg": float(np.sqrt(np.mean(end**2)))}
 
 
 def segment_rmse_deg(pred_deg: np.ndarray, meas_deg: np.ndarray) -> np.ndarray:

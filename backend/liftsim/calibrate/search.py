@@ -14,6 +14,11 @@ import numpy as np
 from scipy.optimize import minimize
 
 FAIL_LOSS_DEG = 90.0
+# A trial's loss: its mean segment-angle RMSE over the lift plus this weight times the RMS of its
+# segment-angle errors at placement (the last sample). The placement posture is one sample of the
+# 101 the RMSE averages, yet the verdicts at the destination (compression, NIOSH) stand on it;
+# with the RMSE alone the fit trades it away (docs/measurements.md, "Calibration").
+END_POSTURE_WEIGHT = 0.5
 FREE = ("ankle_torque", "joint_acceleration", "neutral_posture")
 FIXED = {"dynamic_effort": 1.0}
 # start: the seed preset's objective relative to its effort weight (ankle 1 : effort 0.1 :
@@ -32,8 +37,15 @@ def weights_of(theta: Sequence[float], free: Sequence[str], fixed: dict[str, flo
     return {**fixed, **{k: float(10.0 ** v) for k, v in zip(free, theta)}}
 
 
+def trial_loss(e: dict[str, Any]) -> float:
+    """One trial's loss (degrees): FAIL_LOSS_DEG where its solve failed."""
+    if e["failed"]:
+        return FAIL_LOSS_DEG
+    return e["mean_deg"] + END_POSTURE_WEIGHT * e.get("end_deg", 0.0)
+
+
 def loss_of(errors: Errors) -> float:
-    return float(np.mean([FAIL_LOSS_DEG if e["failed"] else e["mean_deg"] for e in errors.values()]))
+    return float(np.mean([trial_loss(e) for e in errors.values()]))
 
 
 def search(evaluate: Callable[[dict[str, float]], Errors], names: Sequence[str], free: Sequence[str] = FREE,

@@ -11,8 +11,9 @@ placement posture, joint limits, joint acceleration varied) is solved on
 - the three Millard 2017 stoops (bench/data/millard2017) on the recording's body
   (`"body": "recording"`, measure/task.py): mean segment-angle RMSE, end knee and hip errors.
 
-Then leave one trial out: for each Millard trial, the admissible weighting with the lowest mean
-RMSE on the other two is chosen and scored on the held-out one, which took no part in the
+Then leave one trial out: for each Millard trial, the admissible weighting with the lowest loss
+on the other two (the calibration's: mean RMSE plus half the RMS segment error at placement) is
+chosen and scored on the held-out one, which took no part in the
 choice. Prints the grid, each fold's choice and its held-out figures, and the weighting chosen
 on all three trials (the candidate for the default; in-sample there, so its held-out figure is
 the folds').
@@ -32,6 +33,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "tests"))
 sys.path.insert(0, str(HERE))
 
+from liftsim.calibrate.search import END_POSTURE_WEIGHT  # noqa: E402
 from liftsim.measure import from_json  # noqa: E402
 from liftsim.measure.compare import compare_lift  # noqa: E402
 from liftsim.measure.task import extract_task, lift_phase  # noqa: E402
@@ -41,9 +43,9 @@ from solve.test_human_posture import LIFTS  # noqa: E402
 from study_objective import posture_checks  # noqa: E402
 
 MILLARD = {f"stoop{n}": HERE / "data" / "millard2017" / f"stoop{n}.json" for n in (1, 2, 3)}
-PLACEMENT = (0.5, 1.0, 2.0)
-LIMITS = (0.03, 0.1, 0.3)
-ACCEL = (1e-4, 3e-4, 1e-3)
+PLACEMENT = (1.0, 2.0, 3.0, 4.0)
+LIMITS = (0.1, 0.3)
+ACCEL = (1e-4, 6e-4, 2e-3)
 
 
 def posture_failures(r: dict) -> list[str]:
@@ -80,15 +82,25 @@ def evaluate(weights: dict) -> dict:
         except SolveFailed:
             millard[stem] = None
             continue
-        jt = c["joint_angles"]["per_angle"]
+        jt, seg = c["joint_angles"]["per_angle"], c["segment_angles"]["per_angle"]
         millard[stem] = {"rmse": c["segment_angles"]["mean_rmse_deg"], "end_knee": jt["knee"]["end_error"],
-                         "end_hip": jt["hip"]["end_error"]}
+                         "end_hip": jt["hip"]["end_error"],
+                         "end_rms": float(np.sqrt(np.mean([v["end_error"] ** 2 for v in seg.values()])))}
     return {"weights": weights, "posture_failures": fails, "millard": millard}
 
 
 def _mean(row: dict, stems) -> float:
     vals = [row["millard"][s] for s in stems]
     return float("inf") if any(v is None for v in vals) else float(np.mean([v["rmse"] for v in vals]))
+
+
+def _loss(row: dict, stems) -> float:
+    """The calibration's loss (calibrate/search.py): RMSE plus END_POSTURE_WEIGHT × the RMS
+    segment error at placement, averaged over the trials."""
+    vals = [row["millard"][s] for s in stems]
+    if any(v is None for v in vals):
+        return float("inf")
+    return float(np.mean([v["rmse"] + END_POSTURE_WEIGHT * v["end_rms"] for v in vals]))
 
 
 def _label(w: dict) -> str:
@@ -117,7 +129,7 @@ def main() -> None:
     held = []
     for s in stems:
         train = [x for x in stems if x != s]
-        best = min(ok, key=lambda r: _mean(r, train))
+        best = min(ok, key=lambda r: _loss(r, train))
         h = best["millard"][s]
         held.append(h)
         print(f"  held out {s}: chose {_label(best['weights'])} (in-sample {_mean(best, train):.2f}°); held-out "
@@ -125,7 +137,7 @@ def main() -> None:
     if all(h is not None for h in held):
         print(f"  mean held-out {np.mean([h['rmse'] for h in held]):.2f}°; worst end knee "
               f"{max(abs(h['end_knee']) for h in held):.1f}°, worst end hip {max(abs(h['end_hip']) for h in held):.1f}°")
-    best = min(ok, key=lambda r: _mean(r, stems))
+    best = min(ok, key=lambda r: _loss(r, stems))
     print(f"\nchosen on all three trials: {_label(best['weights'])}; in-sample {_mean(best, stems):.2f}° "
           + "; ".join(f"{s} end knee {best['millard'][s]['end_knee']:+.1f}°, hip {best['millard'][s]['end_hip']:+.1f}°"
                       for s in stems))

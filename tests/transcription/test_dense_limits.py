@@ -19,7 +19,7 @@ from liftsim.problem.task import SEED_PRESET_TASK, SEED_TASK, normalise_task, ta
 from liftsim.solve import solve_task, structure_key
 from liftsim.transcription.paper import check_times_normalised
 
-HEAVY = dict(copy.deepcopy(SEED_TASK), box={**SEED_TASK["box"], "mass": 35.0})
+HEAVY = dict(copy.deepcopy(SEED_TASK), box={**SEED_TASK["box"], "mass": 38.0})
 COLLIDING = dict(copy.deepcopy(SEED_PRESET_TASK), box={**SEED_TASK["box"], "mass": 25.0})
 
 

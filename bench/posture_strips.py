@@ -2,7 +2,8 @@
 
     .venv/bin/python bench/posture_strips.py [--out docs]
 
-Writes docs/posture-default.svg and docs/posture-seed.svg (stick figures from the result's
+Writes docs/posture-default.svg, docs/posture-seed.svg and docs/posture-floor-to-bench.svg (the
+floor-to-bench lift of tests/solve/test_human_posture.py; stick figures from the result's
 `trajectory.points`, the box from `trajectory.box_corners`, the floor at −ankle_height, at 7
 evenly spaced times) and prints the key numbers quoted in README.md and docs/engine.md. Also
 writes docs/posture-millard-stoop1.svg: Millard 2017's stoop1 as recorded (its inverse
@@ -14,6 +15,7 @@ the same with `"objective": "human_lift"`, and with nothing observed (docs/measu
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -73,8 +75,9 @@ def key_numbers(result: dict) -> str:
     q = {j: (tr["joint_angles_deg"][j][0], tr["joint_angles_deg"][j][-1]) for j in tr["joint_angles_deg"]}
     fmt = lambda i: "[" + ", ".join(f"{q[j][i]:.0f}" for j in ("ankle", "knee", "hip", "shoulder", "elbow")) + "]"  # noqa: E731
     peak = s["peak_dense_torque_over_limit"]
+    li = "n/a (outside NIOSH's ranges)" if a["niosh"]["LI"] is None else f"{a['niosh']['LI']:.2f}"
     return (f"start {fmt(0)} end {fmt(1)} deg; peak compression {a['low_back']['peak_compression_N']:.0f} N; "
-            f"LI {a['niosh']['LI']:.2f}; peak torque/limit " + ", ".join(f"{j} {v:.2f}" for j, v in peak.items())
+            f"LI {li}; peak torque/limit " + ", ".join(f"{j} {v:.2f}" for j, v in peak.items())
             + f"; min clearance {100 * s['min_dense_clearance_m']:.1f} cm; TMA margin "
             f"{100 * a['balance']['min_margin_m']:.1f} cm; {s['iterations']} iterations, "
             f"{len(s.get('refinement', {}).get('rounds', []))} refinement rounds")
@@ -84,8 +87,12 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default=str(Path(__file__).resolve().parents[1] / "docs"))
     out = Path(ap.parse_args().out)
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+    from solve.test_human_posture import FLOOR_TO_BENCH
+
     for name, task, title in (("default", SEED_TASK, "Seed lift, default preset (1.70 m, 65 kg; limits held everywhere)"),
-                              ("seed", SEED_PRESET_TASK, "Seed lift, seed preset (Table 3 body, AAOS ranges, limits at the 10 sequences)")):
+                              ("seed", SEED_PRESET_TASK, "Seed lift, seed preset (Table 3 body, AAOS ranges, limits at the 10 sequences)"),
+                              ("floor-to-bench", FLOOR_TO_BENCH, "Floor to bench, default preset (1.60 m, 55 kg; 12 kg box)")):
         r = solve_task(task)
         (out / f"posture-{name}.svg").write_text(strip_svg(r, title))
         print(f"{name}: {key_numbers(r)}")

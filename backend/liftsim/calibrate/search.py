@@ -23,7 +23,8 @@ FREE = ("ankle_torque", "joint_acceleration", "neutral_posture")
 FIXED = {"dynamic_effort": 1.0}
 # start: the seed preset's objective relative to its effort weight (ankle 1 : effort 0.1 :
 # acceleration 1e-4 → 10 : 1 : 1e-3) with a small posture weight; the placement and limit
-# terms at the human_lift preset's weights (problem/objectives.py HUMAN_LIFT_WEIGHTS: 2, 0.3)
+# terms at 2 and 0.3 (the human_lift preset had placement 2 until its weights were chosen by
+# bench/study_default_fit.py; the start stays, so that the stored fit is reproduced)
 START_LOG10 = {"ankle_torque": 1.0, "joint_acceleration": -3.0, "neutral_posture": -3.0,
                "placement_posture": 0.3, "joint_limits": -0.5}
 LOG10_BOUNDS = {"ankle_torque": (-4.0, 2.0), "joint_acceleration": (-7.0, 0.0), "neutral_posture": (-6.0, 1.0),

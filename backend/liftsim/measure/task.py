@@ -28,9 +28,9 @@ Options of `extract_task` (the body of `POST /measurements/{id}/task`):
   and mass).
 With both ends observed the task's objective is `"calibrated"` (ENDS_GIVEN_OBJECTIVE; an
 `objective` among the options overrides it): the default's placement and limit terms exist to
-choose the lift-off and placement postures, which are then given, and between given ends the
-calibrated weights follow the Millard recordings closest, held out (docs/measurements.md,
-"Observed postures on the Millard trials").
+choose the lift-off and placement postures, which are then given, and the calibrated weights
+are the ones fitted to recordings. Between given Millard ends they score as the default does,
+held out (4.5° against 4.4°; docs/measurements.md, "Observed postures on the Millard trials").
 
 A task is refused (ExtractionError, naming the field) when the lift phase lasts less than
 0.2 s or more than 30 s (a sampling glitch or a recording that is not one lift), when the wrist

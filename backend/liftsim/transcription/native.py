@@ -25,9 +25,9 @@ LIFTSIM_COMPILED_DIR moves the cache.
 from __future__ import annotations
 
 import hashlib
+import json
 import logging
 import os
-import json
 import shutil
 import subprocess
 import sys
@@ -86,9 +86,15 @@ def _compile_later(cc: str, name: str, serialised: dict[str, str], differentiabl
         library.parent.mkdir(parents=True, exist_ok=True)
         if job.exists() and time.time() - job.stat().st_mtime > STALE_JOB_S:
             job.unlink(missing_ok=True)
-        with open(job, "x") as fh:
+        # written whole beside it, then linked into place: a compiler never reads half a job, and
+        # the link fails where the job exists already
+        with tempfile.NamedTemporaryFile("w", dir=library.parent, suffix=".tmp", delete=False) as fh:
             json.dump({"cc": cc, "name": name, "functions": serialised, "differentiable": list(differentiable),
                        "library": str(library)}, fh)
+        try:
+            os.link(fh.name, job)
+        finally:
+            os.unlink(fh.name)
     except FileExistsError:
         pass  # queued by another process; its compiler may have died, so start one here too
     except OSError as exc:
@@ -108,15 +114,15 @@ def _compile_later(cc: str, name: str, serialised: dict[str, str], differentiabl
 
 def run_jobs(directory: Path) -> None:
     """The detached compiler process: one at a time on the machine (a lock in the cache
-    directory), at low priority, it compiles the libraries of every job file there, oldest first,
-    until none is left. A job file goes when its library is in place, or when the compile failed
+    directory), at low priority, it compiles the libraries of every job file there, one after
+    another, until none is left. A job file goes when its library is in place, or when the compile failed
     (then a `.failed` file beside it keeps later processes from trying again)."""
     import fcntl
 
     os.nice(10)
     with open(directory / ".compile.lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
-        while jobs := sorted(directory.glob("*.job"), key=lambda p: p.stat().st_mtime):
+        while jobs := sorted(directory.glob("*.job")):
             job = jobs[0]
             try:
                 spec = json.loads(job.read_text())

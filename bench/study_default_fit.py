@@ -33,7 +33,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "tests"))
 sys.path.insert(0, str(HERE))
 
-from liftsim.calibrate.search import END_POSTURE_WEIGHT  # noqa: E402
+from liftsim.calibrate.search import loss_of  # noqa: E402
 from liftsim.measure import from_json  # noqa: E402
 from liftsim.measure.compare import compare_lift  # noqa: E402
 from liftsim.measure.task import extract_task, lift_phase  # noqa: E402
@@ -95,12 +95,12 @@ def _mean(row: dict, stems) -> float:
 
 
 def _loss(row: dict, stems) -> float:
-    """The calibration's loss (calibrate/search.py): RMSE plus END_POSTURE_WEIGHT × the RMS
-    segment error at placement, averaged over the trials."""
+    """The calibration's loss (calibrate/search.py loss_of: RMSE plus END_POSTURE_WEIGHT × the RMS
+    segment error at placement, averaged over the trials); a failed solve makes it infinite."""
     vals = [row["millard"][s] for s in stems]
     if any(v is None for v in vals):
         return float("inf")
-    return float(np.mean([v["rmse"] + END_POSTURE_WEIGHT * v["end_rms"] for v in vals]))
+    return loss_of({s: {"failed": False, "mean_deg": v["rmse"], "end_deg": v["end_rms"]} for s, v in zip(stems, vals)})
 
 
 def _label(w: dict) -> str:

@@ -4,8 +4,8 @@ A solve that meets a missing library hands it to a background compile and runs i
 (transcription/native.py); this command compiles them in the foreground instead, for the default
 and the seed preset, the result evaluation and the collocation stages, so that the first solve
 on a machine (or in a container) is already the fast one. `make setup` and the Docker build run
-it. Exit 0 when everything is compiled (or was), 1 when no C compiler works: the engine then runs
-interpreted, with the same results.
+it. Exit 0 when every one of those functions is compiled (now or before), 1 when some are not
+(no C compiler, or it failed): those run interpreted, with the same results.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ def compile_command(args) -> int:
     os.environ["LIFTSIM_COMPILE"] = "wait"
     from liftsim import result, solve
     from liftsim.problem.task import SEED_PRESET_TASK, SEED_TASK, parse_task
-    from liftsim.transcription import native
+    from liftsim.transcription import local, native
 
     t0 = time.perf_counter()
     before = set(native.CACHE_DIR.glob("*.so"))
@@ -32,13 +32,14 @@ def compile_command(args) -> int:
         keys.append("collocation/40/weighted")
     for key in keys:
         solve.prepare(key)
-    result._evaluator()
-    made = sorted(set(native.CACHE_DIR.glob("*.so")) - before)
-    have = sorted(native.CACHE_DIR.glob("*.so"))
-    if not have:
-        print(f"liftsim compile: {os.environ.get('CC', 'cc')} compiled nothing (see the warnings above); "
-              "the engine runs interpreted", file=sys.stderr)
+    # what a solve will load: every per-call Function and the result evaluation, compiled or not
+    loaded = [f[k] for f in local._BUILT.values() for k in ("value", "jac", "hess")] + [result._evaluator()]
+    interpreted = sum(f.class_name() != "External" for f in loaded)
+    made = len(set(native.CACHE_DIR.glob("*.so")) - before)
+    if interpreted:
+        print(f"liftsim compile: {interpreted} of {len(loaded)} functions could not be compiled with "
+              f"{os.environ.get('CC', 'cc')} (see the warnings above); they run interpreted", file=sys.stderr)
         return 1
-    print(f"liftsim compile: {len(made)} libraries compiled, {len(have)} in {native.CACHE_DIR} "
-          f"({time.perf_counter() - t0:.1f} s; structures {', '.join(keys)})")
+    print(f"liftsim compile: {made} libraries compiled, every one of {len(loaded)} functions compiled, in "
+          f"{native.CACHE_DIR} ({time.perf_counter() - t0:.1f} s; structures {', '.join(keys)})")
     return 0

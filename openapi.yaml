@@ -3005,6 +3005,17 @@ components:
             the wrist) or "wrist" (the seed''s box, centred on the wrist; the seed preset). The box''s
             mass, its outline and its load moment at the wrist follow the grip; NIOSH H and V stay at
             the hands.'
+        balance:
+          type: string
+          enum:
+          - feet
+          - none
+          title: Balance
+          description: 'Balance as a constraint: "feet" (default preset: the centre of pressure of body
+            and box stays on the feet, 1 cm inside heel and toe, at the time sequences and, with limit_checks
+            "adaptive", on every sample) or "none" (the seed preset: not constrained; the seed''s ankle
+            objective stands for balance). docs/engine.md, "Balance".'
+          default: feet
         surfaces:
           type: string
           enum:

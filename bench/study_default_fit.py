@@ -43,9 +43,9 @@ from solve.test_human_posture import LIFTS  # noqa: E402
 from study_objective import posture_checks  # noqa: E402
 
 MILLARD = {f"stoop{n}": HERE / "data" / "millard2017" / f"stoop{n}.json" for n in (1, 2, 3)}
-PLACEMENT = (1.0, 2.0, 3.0, 4.0)
-LIMITS = (0.1, 0.3)
-ACCEL = (1e-4, 6e-4, 2e-3)
+PLACEMENT = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0)
+LIMITS = (0.1, 0.3, 1.0)
+ACCEL = (1e-4, 3e-4, 6e-4, 1e-3, 2e-3)
 
 
 def posture_failures(r: dict) -> list[str]:

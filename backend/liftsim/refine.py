@@ -22,7 +22,7 @@ import numpy as np
 
 from liftsim.model.body import JOINTS
 from liftsim.problem import constraints as con
-from liftsim.result import N_SAMPLES, evaluate_task
+from liftsim.result import N_SAMPLES, cop_excess_m, cop_x, evaluate_task
 
 CHECK_SAMPLES = 2 * (N_SAMPLES - 1) + 1  # every result sample and the midpoints between them
 MAX_ROUNDS = 6
@@ -35,13 +35,16 @@ TOL_COLLISION_M = 1e-5
 # a box that lifts off from (or settles onto) its surface touches it: a clearance of −1 mm there
 # is contact, within the smoothing of the NLP's surface rows (constraints.CONTACT_TOL_M)
 TOL_SURFACE_M = 1e-3
+# task `balance` "feet": the centre of pressure may enter the margin inside heel and toe
+# (constraints.BALANCE_MARGIN_M) by at most this much between the sequences
+TOL_COP_M = 1e-3
 _COLLISION_SCORE_M = 0.01  # 1 cm of penetration ranks with 1 % of a torque scale (selection only)
 
 
 def sample_violations(built, x, rt) -> dict:
     """Violations on the check samples of resolved task `rt`: per sample the worst torque excess
-    (fraction of the joint's torque scale), range excess (rad) and penetration (m), and where the
-    worst are."""
+    (fraction of the joint's torque scale), range excess (rad), penetration (m) and, for task
+    `balance` "feet", centre-of-pressure excess (m), and where the worst are."""
     t = np.linspace(0.0, rt.task.duration, CHECK_SAMPLES)
     q, qd, qdd = built.dense(x, rt.P, t)
     ev = evaluate_task(rt, q, qd, qdd)
@@ -55,19 +58,24 @@ def sample_violations(built, x, rt) -> dict:
     margins[[0, -1], nb:] = np.maximum(margins[[0, -1], nb:], 0.0)
     margins[:, nb:] = np.where(margins[:, nb:] > -TOL_SURFACE_M, np.maximum(margins[:, nb:], 0.0), margins[:, nb:])
     pen = -margins.min(axis=1)
+    cop = cop_x(ev, rt.body.ankle_height)
+    cop_out = cop_excess_m(cop, rt)
     score = np.maximum.reduce([np.where(tau_excess.max(1) > TOL_TORQUE_FRAC, tau_excess.max(1), 0.0),
                                np.where(rom_excess.max(1) > TOL_ROM_RAD, rom_excess.max(1), 0.0),
-                               np.where(pen > TOL_COLLISION_M, pen / _COLLISION_SCORE_M, 0.0)])
+                               np.where(pen > TOL_COLLISION_M, pen / _COLLISION_SCORE_M, 0.0),
+                               np.where(cop_out > TOL_COP_M, cop_out / _COLLISION_SCORE_M, 0.0)])
     k_t, j_t = np.unravel_index(int(np.argmax(tau_excess)), tau_excess.shape)
     k_q, j_q = np.unravel_index(int(np.argmax(rom_excess)), rom_excess.shape)
     k_c = int(np.argmax(pen))
+    k_p = int(np.argmax(cop_out))
     worst = {"torque_over_limit_frac": float(max(0.0, tau_excess[k_t, j_t])), "torque_joint": JOINTS[j_t],
              "torque_t_s": float(t[k_t]),
              "range_over_limit_deg": float(np.degrees(max(0.0, rom_excess[k_q, j_q]))),
              "range_joint": JOINTS[j_q], "range_t_s": float(t[k_q]),
              "penetration_m": float(max(0.0, pen[k_c])),
              "penetration_segment": con.CLEARANCES[int(np.argmin(margins[k_c]))],
-             "penetration_t_s": float(t[k_c])}
+             "penetration_t_s": float(t[k_c]),
+             "cop_outside_m": float(cop_out[k_p]), "cop_x_m": float(cop[k_p]), "cop_t_s": float(t[k_p])}
     return {"t": t, "score": score, "worst": worst}
 
 
@@ -107,6 +115,12 @@ def describe(worst: dict, body) -> str:
         what = worst["penetration_segment"]
         what = f"the box enters the {what}" if what in con.COLLISION_SEGMENTS else f"the {what} is breached"
         parts.append(f"{what} by {1000 * worst['penetration_m']:.1f} mm at t = {worst['penetration_t_s']:.2f} s")
+    if worst.get("cop_outside_m", 0.0) > TOL_COP_M:
+        x, heel = worst["cop_x_m"], body.heel_x
+        where = "heel" if abs(x - heel) < abs(x - body.toe_x) else "toe"
+        parts.append(f"the centre of pressure comes {100 * abs(x - (heel if where == 'heel' else body.toe_x)):.1f} cm "
+                     f"from the {where} ({'behind' if x < heel else 'beyond' if x > body.toe_x else 'inside'} it; "
+                     f"balance holds it {100 * con.BALANCE_MARGIN_M:.0f} cm inside) at t = {worst['cop_t_s']:.2f} s")
     return "; ".join(parts)
 
 

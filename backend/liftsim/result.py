@@ -39,7 +39,8 @@ def _evaluator():
     zero = ca.SX.zeros(5)
     outs = [dyn.inverse_dynamics(q, qd, qdd, p, m_box) + dyn.grip_torques(q, qd, qdd, p, m_box, grip),
             dyn.gravity_torques(q, p, m_box) + dyn.grip_torques(q, zero, zero, p, m_box, grip),
-            kin.joint_positions(q, p), kin.segment_coms(q, p), kin.segment_angles(q), kin.whole_body_com(q, p)]
+            kin.joint_positions(q, p), kin.segment_coms(q, p), kin.segment_angles(q), kin.whole_body_com(q, p),
+            con.reaction_of(q, qd, qdd, p, m_box, grip)]
     f = ca.Function("result_evaluate", [q, qd, qdd, p, m_box, grip], outs)
     return native.compiled("result_evaluate", {"f": f}, background=True)["f"]
 
@@ -52,14 +53,31 @@ def _mapped(n):
 
 
 def evaluate(q, qd, qdd, p_body, m_box, grip=(0.0, 0.0)) -> dict:
-    """Batch evaluation on (n, 5) arrays: torques, static torques, points, COMs, angles. The
-    torques hold the box at `grip` from the wrist (model/dynamics.py grip_torques)."""
+    """Batch evaluation on (n, 5) arrays: torques, static torques, points, COMs, angles, the
+    ground reaction on body and box (constraints.reaction_of). The torques hold the box at `grip`
+    from the wrist (model/dynamics.py grip_torques)."""
     n = q.shape[0]
-    tau, tau_s, pts, coms, phi, com = _mapped(n)(q.T, qd.T, qdd.T, p_body, m_box, ca.DM(grip))
+    tau, tau_s, pts, coms, phi, com, reaction = _mapped(n)(q.T, qd.T, qdd.T, p_body, m_box, ca.DM(grip))
     return {"tau": np.asarray(tau).T, "tau_static": np.asarray(tau_s).T,
             "points": np.asarray(pts).reshape(2, 6, n, order="F"),
             "coms": np.asarray(coms).reshape(2, 6, n, order="F"),
-            "phi": np.asarray(phi).T, "com": np.asarray(com).T}
+            "phi": np.asarray(phi).T, "com": np.asarray(com).T, "reaction": np.asarray(reaction).T}
+
+
+def cop_x(ev: dict, ankle_height: float) -> np.ndarray:
+    """Centre of pressure x (m, ankle frame) per sample of `evaluate`, analytic: the model's
+    x_p R_y + h R_x = −τ_ankle (constraints.centre_of_pressure_rows)."""
+    R = ev["reaction"]
+    return (-ev["tau"][:, 0] - ankle_height * R[:, 0]) / R[:, 1]
+
+
+def cop_excess_m(cop: np.ndarray, rt) -> np.ndarray:
+    """How far each centre of pressure is outside what task `balance` holds (heel and toe, each
+    constraints.BALANCE_MARGIN_M inside), m; 0 inside, and 0 throughout for balance "none"."""
+    if rt.task.balance != "feet":
+        return np.zeros_like(cop)
+    lo, hi = rt.body.heel_x + con.BALANCE_MARGIN_M, rt.body.toe_x - con.BALANCE_MARGIN_M
+    return np.maximum(np.maximum(lo - cop, cop - hi), 0.0)
 
 
 def constraint_report(rt, q_nodes, tau_nodes, qd_nodes, qdd_nodes) -> dict:
@@ -78,13 +96,14 @@ def constraint_report(rt, q_nodes, tau_nodes, qd_nodes, qdd_nodes) -> dict:
         "torque_Nm": float(max(0.0, (lo_t - tau_nodes).max(), (tau_nodes - hi_t).max())),
         "collision_m": float(max(0.0, -coll.min())),
         "floor_m": float(max(0.0, (-rt.body.ankle_height) - (wr[1] + task.grip.y - task.box.height / 2).min())),
+        "centre_of_pressure_m": float(cop_excess_m(cop_x(ev, rt.body.ankle_height), rt).max()),
     }
     return v
 
 
 def limit_check_report(rt, states) -> dict:
-    """Torque-limit, ROM and collision violations at the extra check times (recomputed with
-    numpy, the collision with the exact test)."""
+    """Torque-limit, ROM, collision and centre-of-pressure violations at the extra check times
+    (recomputed with numpy, the collision with the exact test)."""
     q, qd, qdd = states
     ev = evaluate_task(rt, q, qd, qdd)
     tau = ev["tau"]
@@ -92,7 +111,8 @@ def limit_check_report(rt, states) -> dict:
     coll = con.collision_margins_exact_batch(ev["points"], ev["phi"], rt.P)
     return {"torque_checks_Nm": float(max(0.0, (lo_t - tau).max(), (tau - hi_t).max())),
             "rom_checks_rad": float(max(0.0, (lo_q - q).max(), (q - hi_q).max())),
-            "collision_checks_m": float(max(0.0, -coll.min()))}
+            "collision_checks_m": float(max(0.0, -coll.min())),
+            "centre_of_pressure_checks_m": float(cop_excess_m(cop_x(ev, rt.body.ankle_height), rt).max())}
 
 
 def dense_clearance(ev: dict, t, P) -> dict:

@@ -27,7 +27,9 @@ def test_recovers_known_weights():
     assert ok
     synthetic = Trial("synthetic", base.task, phi)
     start = {k: v + 0.5 for k, v in TRUTH.items()}
-    fit = calibrate([synthetic], free=FREE, start_log10=start, max_evals=40, step_log10=0.5)
+    # 70 evaluations: with the centre of pressure held (the default's `balance`) 40 stop at a loss
+    # of 0.41° with the posture weight 0.13 decade off; 70 reach 0.03° and 0.001 decade
+    fit = calibrate([synthetic], free=FREE, start_log10=start, max_evals=70, step_log10=0.5)
     got = fit["log10_weights"]
     assert fit["start_loss_deg"] > 3.0  # the start is visibly wrong
     assert fit["loss_deg"] < 0.5

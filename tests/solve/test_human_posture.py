@@ -86,3 +86,11 @@ def test_nothing_passes_below_a_surface_beyond_its_edge(lift):
     worst = m[:, nb:].min()
     k, j = np.unravel_index(int(np.argmin(m[:, nb:])), m[:, nb:].shape)
     assert worst >= -0.005, f"{name}: {con.CLEARANCES[nb + j]} breached by {-100 * worst:.1f} cm at t = {tr['t'][k]:.2f} s"
+
+
+def test_the_centre_of_pressure_stays_on_the_feet(lift):
+    """A person who lifts this way stays standing: the centre of pressure of body and box stays
+    between heel and toe on every sample (analysis.balance; the default's `balance` "feet")."""
+    name, r = lift
+    b = r["analysis"]["balance"]
+    assert b["cop_inside_throughout"], f"{name}: {b['cop_verdict']}"

@@ -4,7 +4,7 @@ time sequences, same 75 variables. Also the dense-clearance diagnostic of every 
 brute-force clearance computed here from the result JSON alone.
 
 Two tasks where node-only checks break a limit between the sequences: the seed lift with a
-35 kg box (default body: knee and hip torque over their limits), and the seed preset with a
+34 kg box (default body: knee and hip torque over their limits), and the seed preset with a
 25 kg box (the box enters the body)."""
 
 import copy
@@ -19,7 +19,10 @@ from liftsim.problem.task import SEED_PRESET_TASK, SEED_TASK, normalise_task, ta
 from liftsim.solve import solve_task, structure_key
 from liftsim.transcription.paper import check_times_normalised
 
-HEAVY = dict(copy.deepcopy(SEED_TASK), box={**SEED_TASK["box"], "mass": 38.0})
+# at the strength limit: node-only checks exceed it by 5 % between the sequences. (38 kg before
+# the centre of pressure was held; with it, 38 kg is beyond what the default body can lift with
+# its limits held at the 27 check times too, and the solve says so.)
+HEAVY = dict(copy.deepcopy(SEED_TASK), box={**SEED_TASK["box"], "mass": 34.0})
 COLLIDING = dict(copy.deepcopy(SEED_PRESET_TASK), box={**SEED_TASK["box"], "mass": 25.0})
 
 

@@ -171,6 +171,12 @@ def assumptions_paragraph(result: dict[str, Any]) -> str:
     seed_body = task.get("subject") == "seed"
     body = ("the seed's Table 3 as printed, heavier than the seed's 65 kg subjects" if seed_body
             else "the chosen subject scaled from stature and mass, feet excluded")
+    grip = task.get("grip") or {}
+    gx, gy = (100 * float(grip.get(k, 0.0)) for k in ("x", "y"))
+    box_at = ("its centre at the wrist" if abs(gx) < 0.05 and abs(gy) < 0.05
+              else f"its centre {abs(gx):.0f} cm {'ahead of' if gx >= 0 else 'behind'} and "
+                   f"{abs(gy):.0f} cm {'above' if gy >= 0 else 'below'} the wrist")
+    balance = ("the centre of pressure held on the feet; " if task.get("balance") == "feet" else "")
     return (
         "Model and assumptions. A planar (side-view) 5-joint body (ankle, knee, hip, shoulder, elbow) with "
         "both legs and both arms lumped into one chain, the head rigid on the trunk, the feet fixed flat on the floor "
@@ -180,7 +186,8 @@ def assumptions_paragraph(result: dict[str, Any]) -> str:
         f"(objective: {escape(objective_words(obj))}; solved by {escape(method_words(task))}): "
         "one plausible lift, not the worker's own. H and V are read from the predicted wrist path, from the ankle joint "
         "and the floor. Departures from the seed: anatomical joint angles; the box's inertial force added to its weight, "
-        "its centre at the wrist; heel–toe bounds, ranges of motion and joint torque limits (Robert et al. 2013, both "
+        f"{box_at}; {balance}heel–toe bounds, ranges of motion and joint torque limits (Robert et al. 2013, both "
         "limbs) scaled with body weight × height; whole-segment box collision; small extra objective terms that make "
-        "the answer unique; NIOSH, low-back and balance analyses added (README, \u201cWhere LiftSim departs from the seed\u201d)."
+        "the answer unique; NIOSH, low-back and balance analyses added (docs/overview.md, \u201cWhere LiftSim departs "
+        "from the seed\u201d)."
     )

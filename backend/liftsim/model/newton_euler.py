@@ -168,9 +168,10 @@ def evaluate_ne(q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, body: BodyModel 
                 grip=(0.0, 0.0)) -> dict:
     """Numpy batch evaluation on (n, 5) arrays with the same keys and shapes as
     `liftsim.result.evaluate` (tau, tau_static, points (2, 6, n), coms (2, 6, n), phi (n, 6) in
-    BODIES order, com (n, 2)), computed by this module's Newton–Euler recursion: no CasADi, so
-    processes that read measured motions (the API) need not load the engine."""
-    segs, _ = _segments(body)
+    BODIES order, com (n, 2), reaction (n, 2): the ground reaction on body and box, Σ m a + M g ŷ),
+    computed by this module's Newton–Euler recursion: no CasADi, so processes that read measured
+    motions (the API) need not load the engine."""
+    segs, g = _segments(body)
     masses = np.array([segs[b].mass for b in BODIES])
     n = len(q)
     tau, tau_s = np.zeros((n, 5)), np.zeros((n, 5))
@@ -184,4 +185,8 @@ def evaluate_ne(q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, body: BodyModel 
     link = {name: kin["phi"][:, i] for i, name in enumerate(LINKS)}
     phi = np.stack([link["trunk"] if b == "head" else link[b] for b in BODIES], axis=1)
     com = np.einsum("cbn,b->nc", coms, masses) / masses.sum()
-    return {"tau": tau, "tau_static": tau_s, "points": pts, "coms": coms, "phi": phi, "com": com}
+    # the box moves with the wrist (its grip offset is constant in the world frame)
+    acc = sum(m * np.asarray(kin["body_acc"][b]) for m, b in zip(masses, BODIES)) + m_box * kin["joint_acc"][:, 5, :]
+    reaction = acc + np.array([0.0, (masses.sum() + m_box) * g])
+    return {"tau": tau, "tau_static": tau_s, "points": pts, "coms": coms, "phi": phi, "com": com,
+            "reaction": reaction}

@@ -20,7 +20,7 @@ from liftsim.problem.technique import technique_params, technique_residual
 N_TERMS = 7  # objective weights (problem/objectives.py TERMS)
 
 _LAYOUT = (("start", 2), ("end", 2), ("duration", 1), ("box", 3), ("tau_scale", 5),
-           ("weights", N_TERMS), ("technique", 3), ("grip", 2), ("surfaces", 6), ("rom", 10), ("body", N_BODY_PARAMS))
+           ("weights", N_TERMS), ("technique", 3), ("grip", 2), ("surfaces", 6), ("rom", 10), ("feet", 3), ("body", N_BODY_PARAMS))
 PARAM_INDEX: dict[str, slice] = {}
 _k = 0
 for _name, _n in _LAYOUT:
@@ -42,6 +42,10 @@ N_CLEARANCES = len(CLEARANCES)
 COLLISION_SMOOTHING_M = 0.003  # log-sum-exp temperature of the outer smooth max, m
 SURFACE_SMOOTHING_M = 0.001  # the same for the surfaces, where the box rests in contact
 ABS_SMOOTHING = 1e-3  # smooth |v| = sqrt(v² + ε²)
+# task `balance` "feet": the centre of pressure is held this far inside heel and toe, so that the
+# result's own check of it (analysis/balance.py, by finite differences of the sampled motion)
+# sees it on the feet; our choice, not a tabulated functional base of support
+BALANCE_MARGIN_M = 0.01
 
 
 def task_param_vector(task, body: BodyModel, weights: tuple[float, ...]) -> np.ndarray:
@@ -62,6 +66,8 @@ def task_param_vector(task, body: BodyModel, weights: tuple[float, ...]) -> np.n
     P[PARAM_INDEX["rom"]] = np.concatenate(ranges_rad(body))  # lower bounds, then upper (rad)
     surf = task_surfaces(task, body.ankle_height)
     P[PARAM_INDEX["surfaces"]] = surf["start"].region() + surf["end"].region()
+    # the heel and toe that task `balance` "feet" holds the centre of pressure between, and h
+    P[PARAM_INDEX["feet"]] = (body.heel_x + BALANCE_MARGIN_M, body.toe_x - BALANCE_MARGIN_M, body.ankle_height)
     P[PARAM_INDEX["body"]] = body_param_vector(body)
     return P
 
@@ -267,6 +273,48 @@ def box_bottom(q, P):
     return box_centre(q, P)[1] - param(P, "box")[2] / 2
 
 
+def ground_reaction(q, qd, qdd, P):
+    """(R_x, R_y), N: the ground reaction on body and box together (`reaction_of`)."""
+    return reaction_of(q, qd, qdd, param(P, "body"), param(P, "box")[0], param(P, "grip"))
+
+
+def reaction_of(q, qd, qdd, body, m_box, grip):
+    """R = Σ m_i a_i + M g ŷ, N: the rate of change of the linear momentum of body and box plus
+    their weight (the feet are static and not in the chain). The box, a point mass at the wrist
+    plus the grip offset (constant in the world frame, model/dynamics.py), moves with the wrist."""
+    masses = [seg_param(body, b, "mass") for b in kin.BODIES]
+    coms = kin.segment_coms(q, body)
+    moment = sum((m * coms[:, i] for i, m in enumerate(masses)), ca.SX.zeros(2)) \
+        + m_box * (kin.wrist(q, body) + grip)
+    jac = ca.jacobian(moment, q)
+    acc = jac @ qdd + ca.jacobian(jac @ qd, q) @ qd  # d²/dt² of Σ m_i c_i(q(t))
+    return acc + ca.vertcat(0.0, (sum(masses) + m_box) * kin.gravity_param(body))
+
+
+def centre_of_pressure_rows(q, qd, qdd, tau_ankle, P):
+    """Task `balance` "feet": the centre of pressure x_p of the ground reaction between heel and
+    toe (each BALANCE_MARGIN_M inside: P["feet"]), as two rows ≥ 0. With the floor at y = −h below
+    the ankle, the reaction's moment about the ankle is the moment the ankle joint passes to the
+    shank, −τ_ankle (analysis/balance.py, where the same x_p is computed from the result):
+        x_p R_y + h R_x = −τ_ankle,
+    so heel ≤ x_p ≤ toe is (−τ_ankle − h R_x) − heel·R_y ≥ 0 and toe·R_y − (−τ_ankle − h R_x) ≥ 0,
+    divided by the system's weight M g: each row is (x_p − heel)·R_y/(M g), metres scaled by the
+    vertical reaction over the weight (1 at rest). Written without the division by R_y, the rows
+    stay smooth wherever an iterate takes R_y."""
+    heel, toe, h = (param(P, "feet")[k] for k in range(3))
+    body, m_box = param(P, "body"), param(P, "box")[0]
+    R = ground_reaction(q, qd, qdd, P)
+    moment = -tau_ankle - h * R[0]  # = x_p R_y
+    weight = (sum(seg_param(body, b, "mass") for b in kin.BODIES) + m_box) * kin.gravity_param(body)
+    return ca.vertcat(moment - heel * R[1], toe * R[1] - moment) / weight
+
+
+def balance_lower_bound(rt, margin: float = 0.0) -> float:
+    """The lower bound of both centre-of-pressure rows for a resolved task: `margin` (≈ m, see
+    centre_of_pressure_rows) when its `balance` is "feet", free for "none"."""
+    return margin if rt.task.balance == "feet" else -np.inf
+
+
 def tma(q, P):
     """seed eq. (23): x of the whole-body COM (box excluded, as in the seed)."""
     return kin.whole_body_com(q, param(P, "body"))[0]
@@ -285,4 +333,5 @@ def torque_bounds(body: BodyModel) -> tuple[np.ndarray, np.ndarray]:
 __all__ = ["JOINTS", "PARAM_INDEX", "N_PARAMS", "COLLISION_SEGMENTS", "CLEARANCES", "N_CLEARANCES", "box_bottom",
            "box_centre", "joint_torques", "task_param_vector", "param",
            "id_residual", "technique_row", "wrist_residual", "wrist_height", "collision_margins",
-           "collision_margins_exact", "collision_margins_exact_batch", "tma", "rom_bounds", "torque_bounds"]
+           "collision_margins_exact", "collision_margins_exact_batch", "tma", "ground_reaction", "reaction_of",
+           "centre_of_pressure_rows", "balance_lower_bound", "BALANCE_MARGIN_M", "rom_bounds", "torque_bounds"]

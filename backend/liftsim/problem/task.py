@@ -189,9 +189,9 @@ RangeSetName = Literal["lifting", "aaos"]
 DEFAULT_SUBJECT: dict[str, Any] = {"stature_m": 1.70, "mass_kg": 65.0, "table": "de_leva_1996"}
 PRESETS: dict[str, dict[str, Any]] = {
     "default": {"subject": DEFAULT_SUBJECT, "ranges": "lifting", "objective": "human_lift",
-                "limit_checks": "adaptive", "grip": "sides"},
+                "limit_checks": "adaptive", "grip": "sides", "balance": "feet"},
     "seed": {"subject": "seed", "ranges": "aaos", "objective": "ankle_torque", "limit_checks": "nodes",
-             "grip": "wrist"},
+             "grip": "wrist", "balance": "none"},
 }
 
 
@@ -227,6 +227,11 @@ class Task(_Strict):
         'of the wrist) or "wrist" (the seed\'s box, centred on the wrist; the seed preset). The '
         'box\'s mass, its outline and its load moment at the wrist follow the grip; NIOSH H and V '
         'stay at the hands.'))
+    balance: Literal["feet", "none"] = Field("feet", description=(
+        'Balance as a constraint: "feet" (default preset: the centre of pressure of body and box '
+        'stays on the feet, 1 cm inside heel and toe, at the time sequences and, with limit_checks '
+        '"adaptive", on every sample) or "none" (the seed preset: not constrained; the seed\'s '
+        'ankle objective stands for balance). docs/engine.md, "Balance".'))
     surfaces: Literal["derived", "none"] = Field("derived", description=(
         'The start and end surfaces as obstacles: "derived" (default: the surface each box rests '
         'on, from the box\'s outline at t = 0 and t = T; neither box nor body may pass into it) '
@@ -247,7 +252,7 @@ class Task(_Strict):
         if preset is None:  # the field's own validation names it
             return data
         data = dict(data)
-        for key in ("subject", "ranges", "objective", "grip"):
+        for key in ("subject", "ranges", "objective", "grip", "balance"):
             data.setdefault(key, preset[key])
         if isinstance(data["grip"], str) and data["grip"] in GRIPS:  # a named grip is stored as numbers
             data["grip"] = dict(GRIPS[data["grip"]])

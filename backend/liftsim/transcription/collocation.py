@@ -33,10 +33,12 @@ def _split(x, N):
 
 def _node_rows(z, P):
     """The rows of one node z = (q, q̇, q̈, τ): inverse dynamics (19), collision margins (20)-(22),
-    box bottom (above the floor), TMA (23)."""
+    box bottom (above the floor), the centre of pressure inside heel and toe (task `balance`),
+    TMA (23)."""
     q, qd, qdd, tau = z[0:5], z[5:10], z[10:15], z[15:20]
     return {"id": con.id_residual(q, qd, qdd, tau, P), "collision": con.collision_margins(q, P),
-            "floor": con.box_bottom(q, P), "tma": con.tma(q, P)}
+            "floor": con.box_bottom(q, P), "cop": con.centre_of_pressure_rows(q, qd, qdd, tau[0], P),
+            "tma": con.tma(q, P)}
 
 
 def _interval_rows(z0, z1, tau_m, P, h):
@@ -74,7 +76,7 @@ def _stages(tma_constraint: bool) -> tuple[mapped.Stage, mapped.Stage, mapped.St
     """Node, interval and ends as mapped stages. Per-instance numbers: c = (quadrature weight,
     normalised time) at a node, c = (1/(N-1), quadrature weight, normalised time of the midpoint)
     on an interval (h = T/(N-1))."""
-    node = mapped.Stage("colloc_node", NV, 2, ("id", "collision", "floor") + (("tma",) if tma_constraint else ()),
+    node = mapped.Stage("colloc_node", NV, 2, ("id", "collision", "floor", "cop") + (("tma",) if tma_constraint else ()),
                         lambda w, P, c: _node_rows(w, P), lambda w, P, c: c[0] * _node_cost(w, P, c[1]))
 
     def interval_rows(w, P, c):
@@ -146,6 +148,7 @@ class Collocation(Transcription):
         g.add("elevating", blocks["elevating"], 0.0, np.inf)
         g.add("collision", blocks["collision"], con.clearance_lower_bounds(N), np.inf)  # (20)-(22), and the surfaces
         g.add("floor", blocks["floor"], lambda rt, ctx: -rt.body.ankle_height, np.inf)  # the box stays above the floor
+        g.add("cop", blocks["cop"], lambda rt, ctx: con.balance_lower_bound(rt), np.inf)  # task `balance`, at the nodes
         g.add("id_mid", blocks["id_mid"], 0.0, 0.0)
         g.add("wrist", blocks["wrist"], 0.0, 0.0)
         if tma_constraint:

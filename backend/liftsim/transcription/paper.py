@@ -32,8 +32,8 @@ N_CONTROL = 5
 N_SEQUENCES = 10
 CHECKS_PER_INTERVAL = 3  # limit_checks "dense": extra torque/ROM/collision check times per interval
 # check-slot margins (limit_checks "adaptive"): torque 0.2 % inside its limit, angle 0.05° inside
-# its range, 0.5 mm of clearance
-SLOT_MARGINS = (2e-3, np.radians(0.05), 5e-4)
+# its range, 0.5 mm of clearance, the centre of pressure 0.5 mm further inside its bound
+SLOT_MARGINS = (2e-3, np.radians(0.05), 5e-4, 5e-4)
 # the check-slot solvers re-solve from a converged solution and its multipliers: barrier and
 # pushes chosen on 20 random-suite lifts and the two posture-check lifts, checked on 20 others
 # (docs/engine.md, "Speed"; mu_init 1e-5 and pushes 1e-6 before)
@@ -109,21 +109,22 @@ def _unpack(x):
     return C, TAU
 
 
-NODE_OUTPUTS = ("id", "collision", "box_bottom", "wrist", "tma")
+NODE_OUTPUTS = ("id", "collision", "box_bottom", "wrist", "cop", "tma")
 
 
 @lru_cache
 def node_function(tma_constraint: bool) -> ca.Function:
     """The rows at one time sequence, as one SX Function with named outputs (one per process,
     called per node so that derivatives stay node-local: transcription/local.py): the ID residual
-    (5), the clearances (constraints.CLEARANCES), the box bottom (1), the wrist x, y (2)[, the
-    TMA (1)]."""
+    (5), the clearances (constraints.CLEARANCES), the box bottom (1), the wrist x, y (2), the
+    centre of pressure's distances inside heel and toe (2, task `balance`)[, the TMA (1)]."""
     q, qd, qdd, tau = (ca.SX.sym(n, 5) for n in ("q", "qd", "qdd", "tau"))
     P = ca.SX.sym("P", con.N_PARAMS)
     out = {"id": con.id_residual(q, qd, qdd, tau, P),  # seed eq. (19)
            "collision": con.collision_margins(q, P),  # seed eqs. (20)-(22)
            "box_bottom": con.box_bottom(q, P),
            "wrist": con.wrist_residual(q, P, "start") + con.param(P, "start"),  # wrist position
+           "cop": con.centre_of_pressure_rows(q, qd, qdd, tau[0], P),  # task `balance`
            "tma": con.tma(q, P) if tma_constraint else ca.SX(0, 1)}
     return ca.Function("paper_node", [q, qd, qdd, tau, P], [out[k] for k in NODE_OUTPUTS],
                        ["q", "qd", "qdd", "tau", "P"], list(NODE_OUTPUTS))
@@ -156,24 +157,27 @@ def check_times_normalised(per_interval: int = CHECKS_PER_INTERVAL) -> np.ndarra
 
 @lru_cache
 def _check_function() -> ca.Function:
-    """At one check time, as SX: inverse-dynamics torque (seed eq. (19)) / torque scale and the
-    smooth collision margins (seed eqs. (20)-(22), as at the sequences), named outputs; one per
+    """At one check time, as SX: inverse-dynamics torque (seed eq. (19)) / torque scale, the
+    smooth collision margins (seed eqs. (20)-(22), as at the sequences) and the centre-of-pressure
+    rows (task `balance`, with the inverse-dynamics ankle torque), named outputs; one per
     process."""
     q, qd, qdd = (ca.SX.sym(n, 5) for n in ("q", "qd", "qdd"))
     P = ca.SX.sym("P", con.N_PARAMS)
     tau = con.joint_torques(q, qd, qdd, P)
-    return ca.Function("paper_check", [q, qd, qdd, P], [tau / con.param(P, "tau_scale"), con.collision_margins(q, P)],
-                       ["q", "qd", "qdd", "P"], ["torque_scaled", "collision"])
+    return ca.Function("paper_check", [q, qd, qdd, P],
+                       [tau / con.param(P, "tau_scale"), con.collision_margins(q, P),
+                        con.centre_of_pressure_rows(q, qd, qdd, tau[0], P)],
+                       ["q", "qd", "qdd", "P"], ["torque_scaled", "collision", "cop"])
 
 
 def _limit_checks(local, C, T, P, basis_rows):
-    """Torque-limit, ROM and collision blocks at check times given by spline-basis rows:
-    `basis_rows` = (B0, B1, B2), each 5 × n (numbers or parameters)."""
+    """Torque-limit, ROM, collision and centre-of-pressure blocks at check times given by
+    spline-basis rows: `basis_rows` = (B0, B1, B2), each 5 × n (numbers or parameters)."""
     B0, B1, B2 = basis_rows
     Q, QD, QDD = C @ B0, C @ B1 / T, C @ B2 / T**2
     chk = _check_function()
     outs = [local(chk, q=Q[:, j], qd=QD[:, j], qdd=QDD[:, j], P=P) for j in range(Q.shape[1])]
-    return Q, [o["torque_scaled"] for o in outs], [o["collision"] for o in outs]
+    return Q, [o["torque_scaled"] for o in outs], [o["collision"] for o in outs], [o["cop"] for o in outs]
 
 
 def _scaled_torque_limits(rt) -> tuple[np.ndarray, np.ndarray]:
@@ -241,6 +245,9 @@ class Paper(Transcription):
         g.add("collision", [o["collision"] for o in outs], con.clearance_lower_bounds(N_SEQUENCES),
               np.inf)  # seed eqs. (20)-(22), and the surfaces
         g.add("floor", [o["box_bottom"] for o in outs], lambda rt, ctx: -rt.body.ankle_height, np.inf)
+        # task `balance` "feet": heel ≤ centre of pressure ≤ toe (constraints.centre_of_pressure_rows;
+        # not in the seed, whose ankle objective stands for balance); free for "none"
+        g.add("cop", [o["cop"] for o in outs], lambda rt, ctx: con.balance_lower_bound(rt), np.inf)
         if tma_constraint:
             g.add("tma", [o["tma"] for o in outs], lambda rt, ctx: rt.body.heel_x, lambda rt, ctx: rt.body.toe_x)
         g.add("technique", con.technique_row(Q[:, 0], P), -np.inf, 0.0)  # task `technique`, at lift-off
@@ -250,23 +257,26 @@ class Paper(Transcription):
             # (no torque variables), so the design vector is unchanged. Also the body–box
             # collision (seed eqs. (20)-(22)), the same smooth margin ≥ 0 as at the sequences.
             rows = tuple(ca.sparsify(ca.DM(spline_basis(self._s_check, k).T)) for k in range(3))
-            QC, tau_c, coll_c = _limit_checks(local, C, T, P, rows)
+            QC, tau_c, coll_c, cop_c = _limit_checks(local, C, T, P, rows)
             g.add("torque_dense", tau_c, lambda rt, ctx: _scaled_torque_limits(rt)[0],
                   lambda rt, ctx: _scaled_torque_limits(rt)[1])
             g.add("rom_dense", QC, lambda rt, ctx: rt.rom_lo, lambda rt, ctx: rt.rom_hi)
             g.add("collision_dense", coll_c, con.clearance_lower_bounds_at(self._s_check).ravel(), np.inf)
+            g.add("cop_dense", cop_c, lambda rt, ctx: con.balance_lower_bound(rt), np.inf)
         if n_slots:
             # a slot sits where a limit was broken; it holds the limit with a small margin so
             # that the neighbouring samples are met too (without it the peak moves by one sample)
             Bs = ca.reshape(S, 15, n_slots)  # column j: basis rows of q, q̇, q̈ at slot j's time
-            QS, tau_s, coll_s = _limit_checks(local, C, T, P, (Bs[0:5, :], Bs[5:10, :], Bs[10:15, :]))
-            m_tau, m_q, m_coll = SLOT_MARGINS
+            QS, tau_s, coll_s, cop_s = _limit_checks(local, C, T, P, (Bs[0:5, :], Bs[5:10, :], Bs[10:15, :]))
+            m_tau, m_q, m_coll, m_cop = SLOT_MARGINS
             g.add("torque_slots", tau_s,
                   _slot_bound(lambda rt: _scaled_torque_limits(rt)[0] * (1 - m_tau), -np.inf, 5, n_slots),
                   _slot_bound(lambda rt: _scaled_torque_limits(rt)[1] * (1 - m_tau), np.inf, 5, n_slots))
             g.add("rom_slots", QS, _slot_bound(lambda rt: rt.rom_lo + m_q, -np.inf, 5, n_slots),
                   _slot_bound(lambda rt: rt.rom_hi - m_q, np.inf, 5, n_slots))
             g.add("collision_slots", coll_s, _slot_clearance_bound(m_coll, n_slots), np.inf)
+            g.add("cop_slots", cop_s, _slot_bound(lambda rt: np.full(2, con.balance_lower_bound(rt, m_cop)),
+                                                  -np.inf, 2, n_slots), np.inf)
         f = sum(local(_cost_function(), q=Q[:, j], qdd=QDD[:, j], tau=TAU[:, j], P=P, s=s_nodes[j])["cost"]
                 for j in range(N_SEQUENCES))
         name = "paper" + ("_tma" if tma_constraint else "") + ("_dense" if dense_limits else "") \

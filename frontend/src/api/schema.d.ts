@@ -1337,6 +1337,13 @@ export interface components {
              */
             grip?: components["schemas"]["Grip"] | ("sides" | "wrist");
             /**
+             * Balance
+             * @description Balance as a constraint: "feet" (default preset: the centre of pressure of body and box stays on the feet, 1 cm inside heel and toe, at the time sequences and, with limit_checks "adaptive", on every sample) or "none" (the seed preset: not constrained; the seed's ankle objective stands for balance). docs/engine.md, "Balance".
+             * @default feet
+             * @enum {string}
+             */
+            balance: "feet" | "none";
+            /**
              * Surfaces
              * @description The start and end surfaces as obstacles: "derived" (default: the surface each box rests on, from the box's outline at t = 0 and t = T; neither box nor body may pass into it) or "none" (only the floor). docs/engine.md, "Surfaces".
              * @default derived

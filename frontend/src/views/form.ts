@@ -114,6 +114,7 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     group("objective", "Objective and transcription",
       select("objective", "Objective", [["human_lift", "As people lift (default: least effort, upright at placement)"], ["ankle_torque", "Least ankle torque (the seed paper's objective)"], ["dynamic_effort", "Least torque at all joints"], ["tma_constraint", "Least torque at all joints, the body's centre of mass kept over the feet"], ["calibrated", "Calibrated to measured lifts"], ["stored", "Weights of the stored task"]]),
       select("technique", "Technique at lift-off", [["free", "Free (the objective decides)"], ["squat", "Squat: knees bent, back straight"], ["stoop", "Stoop: knees straight, back bent"]]),
+      select("balance", "Balance", [["feet", "Held: the centre of pressure stays on the feet (default)"], ["none", "Not held (the seed paper's problem)"]]),
       select("transcription.kind", "Solution method", [["paper", "The seed paper's: 5 control points per joint, 10 time steps"], ["collocation", "Direct collocation (a finer time grid)"]]),
       nNodes, limitChecks),
     group("ergonomics", "NIOSH task inputs", ...ERGONOMICS_FIELDS.map(numInput),
@@ -154,6 +155,7 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     const obj = byPath("objective").value;
     if (obj !== "stored") t.objective = obj;
     t.technique = byPath("technique").value;
+    t.balance = byPath("balance").value;
     const kind = byPath("transcription.kind").value;
     t.transcription = kind === "collocation" ? { kind, n_nodes: parseNumber(byPath("transcription.n_nodes").value) }
       : { kind: "paper", limit_checks: byPath("transcription.limit_checks").value };
@@ -188,6 +190,7 @@ export function renderForm(panel: HTMLElement, onSubmitted: (job: JobView) => vo
     objectiveStored.hidden = objIsName;
     byPath("objective").value = objIsName ? String(t.objective ?? "human_lift") : "stored";
     byPath("technique").value = String(t.technique ?? "free");
+    byPath("balance").value = String(t.balance ?? (t.preset === "seed" ? "none" : "feet"));
     byPath("transcription.kind").value = String(values.transcription.kind ?? "paper");
     byPath("transcription.limit_checks").value = String(values.transcription.limit_checks ?? "adaptive");
     byPath("ergonomics.coupling").value = String(values.ergonomics.coupling);

@@ -116,11 +116,12 @@ def describe(worst: dict, body) -> str:
         what = f"the box enters the {what}" if what in con.COLLISION_SEGMENTS else f"the {what} is breached"
         parts.append(f"{what} by {1000 * worst['penetration_m']:.1f} mm at t = {worst['penetration_t_s']:.2f} s")
     if worst.get("cop_outside_m", 0.0) > TOL_COP_M:
-        x, heel = worst["cop_x_m"], body.heel_x
-        where = "heel" if abs(x - heel) < abs(x - body.toe_x) else "toe"
-        parts.append(f"the centre of pressure comes {100 * abs(x - (heel if where == 'heel' else body.toe_x)):.1f} cm "
-                     f"from the {where} ({'behind' if x < heel else 'beyond' if x > body.toe_x else 'inside'} it; "
-                     f"balance holds it {100 * con.BALANCE_MARGIN_M:.0f} cm inside) at t = {worst['cop_t_s']:.2f} s")
+        x, heel, toe = worst["cop_x_m"], body.heel_x, body.toe_x
+        where = (f"{100 * (x - toe):.1f} cm beyond the toe" if x > toe else
+                 f"{100 * (heel - x):.1f} cm behind the heel" if x < heel else
+                 f"only {100 * min(x - heel, toe - x):.1f} cm inside the {'heel' if x - heel < toe - x else 'toe'}")
+        parts.append(f"the centre of pressure is {where} at t = {worst['cop_t_s']:.2f} s (balance holds it "
+                     f"{100 * con.BALANCE_MARGIN_M:.0f} cm inside heel and toe)")
     return "; ".join(parts)
 
 

@@ -134,3 +134,15 @@ def test_collocation_holds_the_centre_of_pressure_at_its_nodes():
     assert r["solver"]["success"]
     assert r["solver"]["constraint_violations"]["centre_of_pressure_m"] <= 1e-6
     assert r["analysis"]["balance"]["cop_inside_throughout"], r["analysis"]["balance"]["cop_verdict"]
+
+
+def test_a_centre_of_pressure_left_outside_is_described_in_words():
+    from liftsim.refine import describe
+    body = resolve(FLOOR_TO_BENCH).body
+    quiet = {"torque_over_limit_frac": 0.0, "range_over_limit_deg": 0.0, "penetration_m": 0.0}
+    beyond = describe({**quiet, "cop_outside_m": 0.044, "cop_x_m": body.toe_x + 0.034, "cop_t_s": 1.2}, body)
+    assert beyond == ("the centre of pressure is 3.4 cm beyond the toe at t = 1.20 s "
+                      "(balance holds it 1 cm inside heel and toe)")
+    inside = describe({**quiet, "cop_outside_m": 0.002, "cop_x_m": body.heel_x + 0.008, "cop_t_s": 0.0}, body)
+    assert "only 0.8 cm inside the heel at t = 0.00 s" in inside
+    assert describe({**quiet, "cop_outside_m": 0.0, "cop_x_m": 0.0, "cop_t_s": 0.0}, body) == ""

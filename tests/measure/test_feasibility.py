@@ -158,3 +158,24 @@ def test_postures_that_hold_with_no_tolerance_keep_the_widest_and_are_refused():
     assert e.value.errors[0]["field"].startswith("postures")
     assert f"± {max(POSTURE_TOLERANCES_DEG):g}°" in str(e.value)
     assert extract_task(millard(1), postures=("start", "end"), body="recording")["postures"]["tolerance_deg"] == 1.0
+
+
+def test_balance_is_checked_against_what_the_task_holds():
+    """With `balance` "feet" the recording's centre of pressure is held to the NLP's bounds (heel
+    and toe each BALANCE_MARGIN_M inside), with "none" to the foot itself. This synthetic lift
+    leaves the foot by 6 mm, so both report it; held 1 cm inside, by 1 cm more and for longer."""
+    from liftsim.problem.constraints import BALANCE_MARGIN_M
+
+    m = _recording(_smooth)
+    body = task_body(TASK)
+
+    def balance_row(task):
+        rows = [r for r in feasibility_report(m, task)["broken"] if r["constraint"] == "balance"]
+        assert len(rows) == 1, rows
+        return rows[0]
+
+    held, foot = balance_row(TASK), balance_row({**TASK, "balance": "none"})
+    assert held["limit"] == pytest.approx([body.heel_x + BALANCE_MARGIN_M, body.toe_x - BALANCE_MARGIN_M])
+    assert foot["limit"] == pytest.approx([body.heel_x, body.toe_x])
+    assert held["max_violation"] == pytest.approx(foot["max_violation"] + BALANCE_MARGIN_M, abs=1e-9)
+    assert held["t_s"] == foot["t_s"] and held["fraction_of_lift"] > foot["fraction_of_lift"]

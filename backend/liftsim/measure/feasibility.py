@@ -7,8 +7,9 @@ the box at the wrist). Each constraint is checked on every sample of the lift ph
 - box–body collision (seed eqs. (20)-(22)): `problem.constraints.collision_margins_exact_batch`,
   the exact separating-axis margins the NLP's smooth margin bounds from below;
 - the floor: the box bottom above y = −ankle_height;
-- balance: the centre of pressure (analysis/balance.py) between heel and toe. The NLP imposes
-  the TMA, not the COP, and only under `tma_constraint`; this is the physical limit.
+- balance: the centre of pressure (analysis/balance.py) between heel and toe, as the NLP holds
+  it for the task's `balance`: 1 cm inside each for "feet" (constraints.BALANCE_MARGIN_M), the
+  foot itself for "none" (the physical limit; the NLP then holds nothing).
 Each broken constraint gives its largest violation (degrees, N·m or m), the time of it and the
 span of time it is broken (s from lift-off, and as a fraction of the lift).
 
@@ -33,7 +34,8 @@ from liftsim.measure.task import LiftPhase, lift_phase
 from liftsim.model.body import ranges_rad, torque_limits
 from liftsim.problem import objectives as obj
 from liftsim.problem.objectives import objective_spec
-from liftsim.problem.constraints import COLLISION_SEGMENTS, collision_margins_exact_batch, task_param_vector
+from liftsim.problem.constraints import (BALANCE_MARGIN_M, COLLISION_SEGMENTS, collision_margins_exact_batch,
+                                         task_param_vector)
 from liftsim.problem.task import parse_task, task_body
 
 
@@ -108,8 +110,9 @@ def feasibility_report(m: MeasuredLift, task: dict[str, Any], phase: LiftPhase |
     box_bottom = points[1, 5] + tk.grip.y - tk.box.height / 2
     rows.append(_violation("floor", "box bottom", -body.ankle_height - box_bottom, t, "m", -body.ankle_height))
     cop = centre_of_pressure(mr)["cop_x_m"]
-    rows.append(_violation("balance", "centre of pressure", _bounds_excess(cop, body.heel_x, body.toe_x), t, "m",
-                           [body.heel_x, body.toe_x]))
+    inside = BALANCE_MARGIN_M if tk.balance == "feet" else 0.0
+    heel, toe = body.heel_x + inside, body.toe_x - inside
+    rows.append(_violation("balance", "centre of pressure", _bounds_excess(cop, heel, toe), t, "m", [heel, toe]))
     broken = [r for r in rows if r is not None]
     out = {"task_body": {"subject": tk.model_dump(mode="json")["subject"], "ranges": tk.ranges},
            "lift_phase": {"t_start_s": phase.t_start_s, "t_end_s": phase.t_end_s},

@@ -232,11 +232,37 @@ def solve_task(task, progress: Callable[[dict], None] | None = None, multistart:
     if refinement is not None and not best["success"]:
         raise SolveFailed("limits cannot be held between the time sequences: "
                           + (refine.describe(refinement["worst_remaining"], rt.body) or "a re-solve failed")
-                          + f" (after {len(refinement['rounds'])} constraint-generation rounds)", result)
+                          + f" (after {len(refinement['rounds'])} constraint-generation rounds)"
+                          + _unbalanced_without(task), result)
     if not solver_info["success"]:
         raise SolveFailed(f"solver failed: {solver_info['status']} after {solver_info['iterations']} "
-                          f"iterations{_worst_violations(result)}{strength_shortfall(result)}", result)
+                          f"iterations{_worst_violations(result)}{strength_shortfall(result)}"
+                          + _unbalanced_without(task), result)
     return result
+
+
+def _unbalanced_without(task) -> str:
+    """For a failed task whose `balance` is "feet": whether the same task solves with the centre
+    of pressure free, and where that motion's centre of pressure goes, so that the reason tells a
+    lift the solver found no balanced motion for from any other failure (one more solve, on
+    failure only)."""
+    if task.balance != "feet":
+        return ""
+    try:
+        free = solve_task(task.model_copy(update={"balance": "none"}))
+    except SolveFailed:
+        return ""
+    b = free["analysis"]["balance"]
+    if b["min_cop_margin_m"] >= con.BALANCE_MARGIN_M - refine.TOL_COP_M:
+        return ""
+    k = int(np.argmin(b["cop_margin_m"]))
+    x, t = b["cop_x_m"][k], free["trajectory"]["t"][k]
+    where = (f"{100 * (x - b['toe_x']):.1f} cm beyond the toe" if x > b["toe_x"] else
+             f"{100 * (b['heel_x'] - x):.1f} cm behind the heel" if x < b["heel_x"] else
+             f"{100 * b['min_cop_margin_m']:.1f} cm inside the foot")
+    return (f". With the centre of pressure free (\"balance\": \"none\") the task solves, but its centre of "
+            f"pressure then reaches {where} at t = {t:.2f} s: no motion was found that keeps the worker "
+            f"standing on the spot (a lighter box, a nearer target or a longer lift may allow one)")
 
 
 def _counting(progress: Callable[[dict], None] | None) -> Callable[[dict], None] | None:

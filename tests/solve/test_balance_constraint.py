@@ -146,3 +146,19 @@ def test_a_centre_of_pressure_left_outside_is_described_in_words():
     inside = describe({**quiet, "cop_outside_m": 0.002, "cop_x_m": body.heel_x + 0.008, "cop_t_s": 0.0}, body)
     assert "only 0.8 cm inside the heel at t = 0.00 s" in inside
     assert describe({**quiet, "cop_outside_m": 0.0, "cop_x_m": 0.0, "cop_t_s": 0.0}, body) == ""
+
+
+@pytest.mark.slow
+def test_a_lift_found_only_off_balance_fails_and_says_so():
+    """16 kg placed 70 cm out in 1.2 s by the 1.60 m, 55 kg worker: with the centre of pressure
+    free the motion solves but leaves the feet, held no motion is found; the failure says both."""
+    from liftsim.problem.errors import SolveFailed
+
+    task = {**FLOOR_TO_BENCH, "box": {**FLOOR_TO_BENCH["box"], "mass": 16.0},
+            "end": {**FLOOR_TO_BENCH["end"], "x": 0.70}, "duration": 1.2}
+    free = solve_task({**task, "balance": "none"})
+    assert not free["analysis"]["balance"]["cop_inside_throughout"]
+    with pytest.raises(SolveFailed) as e:
+        solve_task(task)
+    assert '("balance": "none") the task solves, but its centre of pressure then reaches' in e.value.reason
+    assert "beyond the toe" in e.value.reason or "behind the heel" in e.value.reason

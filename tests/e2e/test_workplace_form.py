@@ -86,6 +86,11 @@ def test_workplace_and_model_frame_are_one_task(page):
     labels = page.text_content("#schematic-start")
     assert "H 30" in labels and f"V {shown['start']['V_cm']:.0f}" in labels
 
+    # balance: held by default, "none" when chosen (the task the form posts says which)
+    assert task["balance"] == "feet"
+    page.select_option("#field-balance", "none")
+    assert _form_task(page)["balance"] == "none"
+
 
 def test_subject_presets_and_percentiles(page):
     # A taller subject keeps the hands where they are in the workplace; y moves with the ankle height

@@ -134,6 +134,18 @@ def test_seed_task_submitted_from_the_form_shows_its_result(svc, page):
     assert page.evaluate("window.__liftsim.charts.compression.refLines") == {
         "action_limit_N": low_back["action_limit_N"], "max_limit_N": low_back["max_limit_N"]}
     assert page.locator("#verdicts li").all_inner_texts() == result["analysis"]["verdicts"]
+    # the scene's caption names each surface, and says so of one the problem does not impose
+    # (the seed lift's shelf over its table: docs/engine.md, "Surfaces")
+    with httpx.Client(base_url=svc.base_url) as c:
+        surfaces = c.get(f"/api/v1/jobs/{job_id}/scene.json").raise_for_status().json()["surfaces"]
+    caption = page.text_content("#scene-surfaces")
+    for end in ("start", "end"):
+        sf = surfaces[end]
+        if sf["kind"] != "floor":
+            named = f"{sf['kind']} at {round(sf['height_m'] * 100)} cm"
+            assert (named + " (drawn, not an obstacle)" in caption) == (not sf["obstacle"]), caption
+            assert named in caption, caption
+    assert not surfaces["end"]["obstacle"] and "(drawn, not an obstacle)" in caption
 
     # Shared time cursor: hovering the angle chart moves the torque and TMA cursors to the same sample.
     over = page.locator("#chart-angles .u-over")

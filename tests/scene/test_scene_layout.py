@@ -147,3 +147,22 @@ def test_a_measured_track_with_some_points_is_a_ghost():
         GhostTrack("bad", t, {"hip": np.zeros((4, 2))}, ankle_height_m=0.0)
     with pytest.raises(ValueError, match="unknown point"):
         GhostTrack("bad", t, {"toe": np.zeros((5, 2))}, ankle_height_m=0.0)
+
+
+def _opacities(scene: dict, prefix: str) -> dict[str, float | None]:
+    return {m["name"]: m["props"].get("opacity") for _, m in scene["messages"]
+            if "props" in m and m.get("name", "").startswith(prefix) and m["type"] == "BoxMessage"}
+
+
+def test_a_surface_that_is_not_an_obstacle_is_drawn_faint(seed_like):
+    """The synthetic seed-like lift ends on a shelf over its table, which the problem does not
+    impose (docs/engine.md, "Surfaces"); with "surfaces": "none" neither surface is an obstacle.
+    Those are drawn at opacity 0.3, legs and panel included; an obstacle as before."""
+    desc = scene_description(seed_like)
+    assert desc["surfaces"]["start"]["obstacle"] and not desc["surfaces"]["end"]["obstacle"]
+    drawn = _opacities(decode_viser(record_scene(seed_like)), "/surface/")
+    assert drawn["/surface/start"] == 0.85 and all(v is None for k, v in drawn.items() if "/start/leg" in k)
+    assert {v for k, v in drawn.items() if k.startswith("/surface/end")} == {0.3}
+    free = {**seed_like, "task": {**seed_like["task"], "surfaces": "none"}}
+    assert not any(s["obstacle"] for s in scene_description(free)["surfaces"].values())
+    assert set(_opacities(decode_viser(record_scene(free)), "/surface/").values()) == {0.3}

@@ -122,16 +122,21 @@ def _add_static(scene, result: dict[str, Any], desc: dict[str, Any], ankle_h: fl
                           position=(s["x_m"], 0.0, 0.004), opacity=0.6)
             continue
         top, slab = s["height_m"], 0.03
+        # a surface the problem does not keep box and body out of (task "surfaces": "none", or a shelf
+        # over the other end's box) is drawn faint: it shows where the box rests, not an obstacle
+        opacity = (0.85 if s["kind"] == "table" else 0.6) if s.get("obstacle", True) else 0.3
         scene.add_box(f"/surface/{end}", color=SURFACE_COLOR, dimensions=(s["depth_m"], width, slab),
-                      position=(s["x_m"], 0.0, top - slab / 2.0), opacity=0.85 if s["kind"] == "table" else 0.6)
+                      position=(s["x_m"], 0.0, top - slab / 2.0), opacity=opacity)
         leg_h = max(top - slab, 0.005)
         if s["kind"] == "shelf":  # a wall shelf: a back panel behind the box, from the floor up
             scene.add_box(f"/surface/{end}/back", color=SURFACE_COLOR, dimensions=(0.02, width, top + 0.3),
-                          position=(s["depth_m"] / 2 + 0.01, 0.0, (0.3 - top) / 2.0 - slab / 2.0 + slab), opacity=0.6)
+                          position=(s["depth_m"] / 2 + 0.01, 0.0, (0.3 - top) / 2.0 - slab / 2.0 + slab),
+                          opacity=min(opacity, 0.6))
             continue
         for k, (dx, dy) in enumerate(((-1, -1), (-1, 1), (1, -1), (1, 1))):
             scene.add_box(f"/surface/{end}/leg_{k}", color=SURFACE_COLOR, dimensions=(0.03, 0.03, leg_h),
-                          position=(dx * (s["depth_m"] / 2 - 0.02), dy * (width / 2 - 0.02), -slab / 2.0 - leg_h / 2.0))
+                          position=(dx * (s["depth_m"] / 2 - 0.02), dy * (width / 2 - 0.02), -slab / 2.0 - leg_h / 2.0),
+                          **({} if s.get("obstacle", True) else {"opacity": opacity}))
     wrist = _to_viser(np.asarray(traj["points"]["wrist"], dtype=float), ankle_h)
     scene.add_line_segments("/wrist_trail", points=np.stack([wrist[:-1], wrist[1:]], axis=1).astype(np.float32),
                             colors=TRAIL_COLOR, thickness=0.012)

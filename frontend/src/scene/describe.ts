@@ -14,7 +14,7 @@ export interface SceneCamera {
 
 export interface SceneDescription {
   nodes: Record<string, { role: string; kind: string; [k: string]: unknown }>;
-  surfaces: Record<"start" | "end", { kind: string; height_m: number; x_m: number }>;
+  surfaces: Record<"start" | "end", { kind: string; height_m: number; x_m: number; obstacle?: boolean }>;
   cameras: { default: string; side: SceneCamera; oblique: SceneCamera };
   envelope: { x_min: number; x_max: number; z_min: number; z_max: number };
   legend: { title: string; swatches: { share: number; rgb: [number, number, number] }[] };
@@ -47,7 +47,9 @@ export function sceneLegend(d: SceneDescription): HTMLElement {
   const rgb = (c: number[]) => `rgb(${c[0]}, ${c[1]}, ${c[2]})`;
   const surf = (k: "start" | "end") => {
     const s = d.surfaces[k];
-    return s.kind === "floor" ? "floor" : `${s.kind} at ${Math.round(s.height_m * 100)} cm`;
+    if (s.kind === "floor") return "floor";
+    // drawn where the box rests; the problem keeps box and body out of it only when it is an obstacle
+    return `${s.kind} at ${Math.round(s.height_m * 100)} cm${s.obstacle === false ? " (drawn, not an obstacle)" : ""}`;
   };
   return h("div", { class: "scene-legend", id: "scene-legend" },
     h("span", { class: "legend-title", title: d.legend.title }, "Joint torque, share of limit:"),

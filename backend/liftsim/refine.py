@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from liftsim.analysis.balance import place_words
 from liftsim.model.body import JOINTS
 from liftsim.problem import constraints as con
 from liftsim.result import N_SAMPLES, cop_excess_m, cop_x, evaluate_task
@@ -116,11 +117,10 @@ def describe(worst: dict, body) -> str:
         what = f"the box enters the {what}" if what in con.COLLISION_SEGMENTS else f"the {what} is breached"
         parts.append(f"{what} by {1000 * worst['penetration_m']:.1f} mm at t = {worst['penetration_t_s']:.2f} s")
     if worst.get("cop_outside_m", 0.0) > TOL_COP_M:
-        x, heel, toe = worst["cop_x_m"], body.heel_x, body.toe_x
-        where = (f"{100 * (x - toe):.1f} cm beyond the toe" if x > toe else
-                 f"{100 * (heel - x):.1f} cm behind the heel" if x < heel else
-                 f"only {100 * min(x - heel, toe - x):.1f} cm inside the {'heel' if x - heel < toe - x else 'toe'}")
-        parts.append(f"the centre of pressure is {where} at t = {worst['cop_t_s']:.2f} s (balance holds it "
+        x = worst["cop_x_m"]
+        only = "only " if body.heel_x <= x <= body.toe_x else ""
+        parts.append(f"the centre of pressure is {only}{place_words(x, body.heel_x, body.toe_x)} at "
+                     f"t = {worst['cop_t_s']:.2f} s (balance holds it "
                      f"{100 * con.BALANCE_MARGIN_M:.0f} cm inside heel and toe)")
     return "; ".join(parts)
 

@@ -13,6 +13,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
+from liftsim.analysis.balance import cop_of
 from liftsim.model import dynamics as dyn
 from liftsim.model import kinematics as kin
 from liftsim.model.blocks import model_block, series, trajectory_block
@@ -68,7 +69,7 @@ def cop_x(ev: dict, ankle_height: float) -> np.ndarray:
     """Centre of pressure x (m, ankle frame) per sample of `evaluate`, analytic: the model's
     x_p R_y + h R_x = −τ_ankle (constraints.centre_of_pressure_rows)."""
     R = ev["reaction"]
-    return (-ev["tau"][:, 0] - ankle_height * R[:, 0]) / R[:, 1]
+    return cop_of(ev["tau"][:, 0], R[:, 0], R[:, 1], ankle_height)
 
 
 def cop_excess_m(cop: np.ndarray, rt) -> np.ndarray:

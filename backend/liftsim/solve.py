@@ -16,6 +16,7 @@ import numpy as np
 
 from liftsim import refine
 from liftsim.analysis import analyse
+from liftsim.analysis.balance import place_words
 from liftsim.problem import constraints as con
 from liftsim.problem.errors import SolveFailed
 from liftsim.problem.reach import check_reach
@@ -256,12 +257,9 @@ def _unbalanced_without(task) -> str:
     if b["min_cop_margin_m"] >= con.BALANCE_MARGIN_M - refine.TOL_COP_M:
         return ""
     k = int(np.argmin(b["cop_margin_m"]))
-    x, t = b["cop_x_m"][k], free["trajectory"]["t"][k]
-    where = (f"{100 * (x - b['toe_x']):.1f} cm beyond the toe" if x > b["toe_x"] else
-             f"{100 * (b['heel_x'] - x):.1f} cm behind the heel" if x < b["heel_x"] else
-             f"{100 * b['min_cop_margin_m']:.1f} cm inside the foot")
+    where = place_words(b["cop_x_m"][k], b["heel_x"], b["toe_x"])
     return (f". With the centre of pressure free (\"balance\": \"none\") the task solves, but its centre of "
-            f"pressure then reaches {where} at t = {t:.2f} s: no motion was found that keeps the worker "
+            f"pressure then reaches {where} at t = {free['trajectory']['t'][k]:.2f} s: no motion was found that keeps the worker "
             f"standing on the spot (a lighter box, a nearer target or a longer lift may allow one)")
 
 

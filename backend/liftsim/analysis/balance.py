@@ -29,6 +29,22 @@ def margin_m(tma_m: np.ndarray, heel_x: float, toe_x: float) -> np.ndarray:
     return np.minimum(tma_m - heel_x, toe_x - tma_m)
 
 
+def cop_of(tau_ankle, R_x, R_y, ankle_height: float):
+    """x_p from x_p R_y + h R_x = −τ_ankle (module doc): the ankle torque and the ground reaction
+    on body and box, however they were found."""
+    return (-np.asarray(tau_ankle) - ankle_height * np.asarray(R_x)) / np.asarray(R_y)
+
+
+def place_words(x: float, heel: float, toe: float) -> str:
+    """Where a centre of pressure x (m) is against the feet: "3.4 cm beyond the toe", "2.0 cm
+    behind the heel" or, on the feet, "0.8 cm inside the toe" (the nearer end)."""
+    if x > toe:
+        return f"{100 * (x - toe):.1f} cm beyond the toe"
+    if x < heel:
+        return f"{100 * (heel - x):.1f} cm behind the heel"
+    return f"{100 * min(x - heel, toe - x):.1f} cm inside the {'heel' if x - heel < toe - x else 'toe'}"
+
+
 def centre_of_pressure(result: dict[str, Any]) -> dict[str, np.ndarray]:
     """CoP x (m, ankle frame) and the system (body and box) COM x over the dense trajectory,
     from the result JSON: segment and box COM accelerations by second differences in time."""
@@ -42,7 +58,7 @@ def centre_of_pressure(result: dict[str, Any]) -> dict[str, np.ndarray]:
     R_x, R_y = acc[:, 0], acc[:, 1] + M * g
     tau_ankle = np.asarray(traj["joint_torques_Nm"]["ankle"], dtype=float)
     h = float(model["ankle_height"])
-    cop = (-tau_ankle - h * R_x) / R_y
+    cop = cop_of(tau_ankle, R_x, R_y, h)
     system_com = sum(m * p[:, 0] for m, p in masses) / M
     return {"cop_x_m": cop, "system_com_x_m": system_com, "vertical_reaction_N": R_y}
 

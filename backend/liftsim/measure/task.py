@@ -30,7 +30,7 @@ With both ends observed the task's objective is `"calibrated"` (ENDS_GIVEN_OBJEC
 `objective` among the options overrides it): the default's placement and limit terms exist to
 choose the lift-off and placement postures, which are then given, and the calibrated weights
 are the ones fitted to recordings. Between given Millard ends they score as the default does,
-held out (4.5° against 4.4°; docs/measurements.md, "Observed postures on the Millard trials").
+held out (4.5° each; docs/measurements.md, "Observed postures on the Millard trials").
 
 A task is refused (ExtractionError, naming the field) when the lift phase lasts less than
 0.2 s or more than 30 s (a sampling glitch or a recording that is not one lift), when the wrist

@@ -288,7 +288,12 @@ def reaction_of(q, qd, qdd, body, m_box, grip):
         + m_box * (kin.wrist(q, body) + grip)
     jac = ca.jacobian(moment, q)
     acc = jac @ qdd + ca.jacobian(jac @ qd, q) @ qd  # d²/dt² of Σ m_i c_i(q(t))
-    return acc + ca.vertcat(0.0, (sum(masses) + m_box) * kin.gravity_param(body))
+    return acc + ca.vertcat(0.0, system_weight(body, m_box))
+
+
+def system_weight(body, m_box):
+    """M g of body and box, N."""
+    return (sum(seg_param(body, b, "mass") for b in kin.BODIES) + m_box) * kin.gravity_param(body)
 
 
 def centre_of_pressure_rows(q, qd, qdd, tau_ankle, P):
@@ -305,8 +310,7 @@ def centre_of_pressure_rows(q, qd, qdd, tau_ankle, P):
     body, m_box = param(P, "body"), param(P, "box")[0]
     R = ground_reaction(q, qd, qdd, P)
     moment = -tau_ankle - h * R[0]  # = x_p R_y
-    weight = (sum(seg_param(body, b, "mass") for b in kin.BODIES) + m_box) * kin.gravity_param(body)
-    return ca.vertcat(moment - heel * R[1], toe * R[1] - moment) / weight
+    return ca.vertcat(moment - heel * R[1], toe * R[1] - moment) / system_weight(body, m_box)
 
 
 def balance_lower_bound(rt, margin: float = 0.0) -> float:

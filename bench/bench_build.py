@@ -26,6 +26,7 @@ import statistics
 import subprocess
 import sys
 import time
+import figures  # noqa: E402  (bench/, the script's own directory)
 
 
 def _one(n_nodes: int, flat: bool) -> dict:
@@ -90,4 +91,8 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    if "--one" in sys.argv:  # a child of the run below: its JSON only
+        main()
+    else:
+        figures.run(main, "build", "Collocation build and solve against the grid size",
+                    "Mapped and unrolled collocation, fresh process per cell (docs/benchmarks.md).")

@@ -33,6 +33,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
 from _live import live_service  # noqa: E402
+import figures  # noqa: E402  (bench/, the script's own directory)
 
 STOOP = ROOT / "bench" / "data" / "millard2017" / "stoop1.json"
 
@@ -165,4 +166,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    figures.run(main, "burst", "One user's burst of heavy GETs",
+                         "/health and another user watched during the burst (docs/benchmarks.md).")

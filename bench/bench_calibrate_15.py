@@ -30,6 +30,7 @@ from liftsim.calibrate import calibrate  # noqa: E402
 from liftsim.calibrate.inner import trial_error  # noqa: E402
 from liftsim.problem.errors import SolveFailed  # noqa: E402
 from liftsim.solve import solve_task  # noqa: E402
+import figures  # noqa: E402  (bench/, the script's own directory)
 
 
 def _cpu_s() -> float:
@@ -89,4 +90,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    figures.run(main, "calibrate_15", "Calibration on 15 lifts",
+                         "40 evaluations, serial and in parallel (docs/benchmarks.md, docs/calibration.md).")

@@ -25,6 +25,7 @@ import time
 from pathlib import Path
 
 import httpx
+import figures  # noqa: E402  (bench/, the script's own directory)
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "tests"))
@@ -111,4 +112,5 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(figures.run(main, "calibration_job", "A calibration as a job against the serial CLI",
+                         "The Millard stoops on a live service (docs/benchmarks.md)."))

@@ -23,6 +23,7 @@ from pathlib import Path
 
 from liftsim.problem.task import SEED_PRESET_TASK, SEED_TASK
 from liftsim.solve import solve_task
+import figures  # noqa: E402  (bench/, the script's own directory)
 
 
 def _warm(task: dict, runs: int) -> dict:
@@ -77,4 +78,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    figures.run(main, "engine", "Engine speed",
+                         "Warm solves of the seed lift (default settings and seed preset), collocation 60 warm, and cold `liftsim solve` in fresh processes (docs/benchmarks.md).")

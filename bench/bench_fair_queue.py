@@ -21,6 +21,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "tests"))
 
 from liftsim.problem.task import SEED_TASK  # noqa: E402
+import figures  # noqa: E402  (bench/, the script's own directory)
 
 KEY_A, KEY_B = "bench-alice-key-0001", "bench-bob-key-0002"
 
@@ -74,4 +75,5 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(figures.run(main, "fair_queue", "Fair share between users",
+                         "User A queues jobs, then user B one: how many of A's had started before B's (docs/benchmarks.md)."))

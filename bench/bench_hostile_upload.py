@@ -34,6 +34,7 @@ sys.path.insert(0, str(ROOT / "bench"))
 from _hostile_c3d import hostile_c3d  # noqa: E402
 from _live import TEST_ENV, live_service  # noqa: E402
 from bench_load import _pct, _require_loopback  # noqa: E402
+import figures  # noqa: E402  (bench/, the script's own directory)
 
 STOOP1 = ROOT / "bench" / "data" / "millard2017" / "stoop1.json"
 KEY = "bench-key-0123456789"
@@ -157,4 +158,5 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(figures.run(main, "hostile_upload", "/health while uploads are parsed",
+                         "Uploads of about 1 MB and one hostile C3D in flight at once (docs/benchmarks.md)."))

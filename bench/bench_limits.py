@@ -33,6 +33,7 @@ from test_random_suite import random_tasks  # noqa: E402
 from liftsim.problem.errors import SolveFailed  # noqa: E402
 from liftsim.problem.task import SEED_TASK  # noqa: E402
 from liftsim.solve import prepare, solve_task, structure_key  # noqa: E402
+import figures  # noqa: E402  (bench/, the script's own directory)
 
 
 def _with_checks(task: dict, mode: str) -> dict:
@@ -105,4 +106,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    figures.run(main, "limits", "Limits on the whole trajectory, and what they cost",
+                         "The default limit checks (adaptive) beside the node-only and 27 fixed checks, on seed-like tasks and the random suite (docs/benchmarks.md).")

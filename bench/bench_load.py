@@ -38,6 +38,7 @@ from _live import TEST_ENV, live_service  # noqa: E402
 
 from liftsim.problem.task import SEED_TASK  # noqa: E402
 from liftsim.settings import Settings  # noqa: E402
+import figures  # noqa: E402  (bench/, the script's own directory)
 
 TERMINAL = {"succeeded", "failed", "cancelled"}
 
@@ -230,4 +231,5 @@ def _cpu_s(pid: int) -> float:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(figures.run(main, "load", "Closed-loop load on loopback",
+                         "Clients submitting and polling while two workers solve (docs/benchmarks.md)."))

@@ -29,6 +29,7 @@ from liftsim.problem.task import SEED_TASK
 from liftsim.scene import record_scene
 from liftsim.scene.ghost import ghost_from_result
 from liftsim.solve import solve_task
+import figures  # noqa: E402  (bench/, the script's own directory)
 
 ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update",
         "--disable-sync", "--no-first-run"]
@@ -94,4 +95,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    figures.run(main, "scene", "The 3D scene: size, recording and load time",
+                         "The seed lift's scene, with and without a ghost (docs/benchmarks.md).")

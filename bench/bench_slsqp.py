@@ -33,6 +33,7 @@ from scipy.optimize import minimize  # noqa: E402
 from liftsim.problem.resolved import resolve  # noqa: E402
 from liftsim.problem.task import SEED_PRESET_TASK  # noqa: E402
 from liftsim.transcription import paper  # noqa: E402
+import figures  # noqa: E402  (bench/, the script's own directory)
 
 
 def _problem():
@@ -142,4 +143,5 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(figures.run(main, "slsqp", "Ipopt against scipy SLSQP",
+                         "The seed's 75-variable paper-mode NLP, the same problem for both (docs/benchmarks.md)."))

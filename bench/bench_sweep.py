@@ -17,6 +17,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "tests"))
 
 from liftsim.problem.task import SEED_TASK  # noqa: E402
+import figures  # noqa: E402  (bench/, the script's own directory)
 
 GRID_3x3 = {"box.mass": [5, 10, 15], "end.y": [1.0, 1.2, 1.4]}
 GRID_10x10 = {"box.mass": [2.0 + 1.5 * i for i in range(10)], "end.y": [1.0 + 0.05 * i for i in range(10)]}
@@ -88,4 +89,5 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(figures.run(main, "sweep", "Sweeps: wall time and solver builds",
+                         "A 3 × 3 sweep through the API and a 10 × 10 local sweep (docs/benchmarks.md)."))

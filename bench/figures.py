@@ -59,3 +59,10 @@ def tee(out: str | Path, title: str, about: str, markdown: bool = False):
         printed, sys.stdout = sys.stdout.buf.getvalue(), real
     body = printed.rstrip("\n").splitlines() if markdown else ["```text", *printed.rstrip("\n").splitlines(), "```"]
     write(out, title, about, body, time.perf_counter() - t0)
+
+
+def run(main, name: str, title: str, about: str):
+    """`if __name__ == "__main__": figures.run(main, "engine", ...)`: main() with what it prints
+    also written to docs/figures/<name>.md (not when it fails); returns main's return value."""
+    with tee(FIGURES / f"{name}.md", title, about):
+        return main()

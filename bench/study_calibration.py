@@ -4,6 +4,8 @@ and which terms the fit frees (the basis).
 
     .venv/bin/python bench/study_calibration.py [--workers 2] [--part basis,millard,larger,synthetic]
 
+Writes what it prints to docs/figures/calibration_study.md.
+
 Held out, two figures each (calibrate/select.py):
 - "screening": the fit's own, each fold's choice among the one search's evaluations made on its
   training trials only (the search's path saw every trial);
@@ -90,4 +92,10 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    import figures
+
+    with figures.tee(figures.FIGURES / "calibration_study.md", "Calibration: fitted and held out, default against calibrated",
+                     "The calibration on the Millard stoops, on the synthetic lifts of known weights and on the larger set, "
+                     "and which terms the fit frees (docs/calibration.md): mean segment-angle RMSE over the lift, degrees; "
+                     "held out \"screening\" and \"strict\" as the script's docstring says."):
+        main()

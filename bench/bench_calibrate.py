@@ -188,4 +188,13 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    import figures
+
+    speed = "--speed" in sys.argv
+    with figures.tee(figures.FIGURES / ("calibrate_speed.md" if speed else "calibrate_fit.md"),
+                     "Calibration speed on more recordings" if speed else "Calibration on the Millard stoops, with its folds",
+                     "One fit timed serial and on processes, the same history in both (docs/benchmarks.md)." if speed else
+                     "The fit on all three Millard stoops, each trial left out in turn, and every trial re-solved under the "
+                     "seed preset, the default, dynamic effort, the fit in-sample and the folds held out "
+                     "(docs/objective-fit.md, \"Calibration\")."):
+        main()

@@ -14,7 +14,12 @@ For each trial, over its lift phase (box lift-off to placement, while the hands 
 Needs `liftsim.measure` (the measured-lift import) and its data extract.
 
 Printed per trial, against each reference: RMSE, the peak-extension error (LiftSim's most
-negative moment minus the reference's) and the correlation, in N·m. No timing: run it once.
+negative moment minus the reference's) and the correlation, in N·m. Then the balance of the
+same measured motions against the force plates (measure/compare.py `cop_vs_tma`, as
+tests/measure/test_measure_task_compare.py checks it): the TMA (seed eq. (23)) on the scaled
+body, and the centre of pressure of body and box (analysis/balance.py) on the scaled and on the
+recording's body, RMSE and mean bias in cm. No timing: run it once. Writes what it prints to
+docs/figures/l5s1_millard.md.
 """
 
 from __future__ import annotations
@@ -29,6 +34,7 @@ sys.path.insert(0, str(HERE.parent / "backend"))
 
 from liftsim.analysis.low_back import low_back  # noqa: E402
 from liftsim.measure import from_json  # noqa: E402
+from liftsim.measure.compare import compare_lift  # noqa: E402
 from liftsim.measure.motion import measured_result  # noqa: E402
 from liftsim.measure.task import extract_task, lift_phase  # noqa: E402
 
@@ -74,5 +80,28 @@ def main() -> None:
               f"peak error {np.mean([e['peak_error'] for e in es]):+6.1f}, corr {np.mean([e['corr'] for e in es]):.2f}")
 
 
+def balance_rows() -> None:
+    print("\nthe measured motion's balance against the force plates (cm; bias = mean model − plate)")
+    print(f"{'trial':<7} {'TMA RMSE, scaled':>17} {'CoP RMSE, scaled':>17} {'bias':>6} {'CoP RMSE, recording':>20} {'bias':>6}")
+    for path in TRIALS:
+        m = from_json(path.read_text())
+        ph = lift_phase(m)
+        cells = []
+        for body in ("scaled", "recording"):
+            c = compare_lift(measured_result(m, extract_task(m, ph, body=body), ph.window), m, ph)["cop_vs_tma"]
+            bias = float(np.mean(np.asarray(c["measured_model_cop_m"]) - np.asarray(c["measured_cop_x_m"])))
+            if body == "scaled":
+                cells.append(f"{100 * c['measured_tma_rmse_m']:17.1f}")
+            cells.append(f"{100 * c['measured_model_cop_rmse_m']:{17 if body == 'scaled' else 20}.1f} {100 * bias:+6.1f}")
+        print(f"{path.stem:<7} " + " ".join(cells))
+
+
 if __name__ == "__main__":
-    main()
+    sys.path.insert(0, str(HERE))
+    import figures
+
+    with figures.tee(figures.FIGURES / "l5s1_millard.md", "The measured Millard stoops: L5/S1 moment and balance",
+                     "Inverse dynamics of the three measured stoops of Millard, Sreenivasa & Mombaur 2017 against the "
+                     "source's own L5/S1 moments and the force plates (docs/measurements.md, \"Comparison\")."):
+        main()
+        balance_rows()

@@ -144,4 +144,11 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    import figures
+
+    with figures.tee(figures.FIGURES / "default_fit.md", "Choosing the default objective's weights, judged held out",
+                     "The grid of weightings of the default's terms on the two workplace lifts of "
+                     "tests/solve/test_human_posture.py (admissible: every posture check passes) and the three Millard stoops "
+                     "(comparison body), then leave one trial out among the admissible ones (docs/objective-fit.md, "
+                     "\"Defaults from evidence\")."):
+        main()

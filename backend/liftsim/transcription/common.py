@@ -27,8 +27,8 @@ IPOPT_OPTIONS: dict[str, Any] = {
     "calc_lam_p": False,
     "no_nlp_grad": True,
     # no MC64 permutation and scaling of the KKT matrix in MUMPS: on the 50 random lifts of
-    # tests/solve/test_random_suite.py the same iterations and outcomes, x within 1e-11, and
-    # less CPU (measured: CHANGELOG.md, "Engine speed")
+    # tests/solve/test_random_suite.py the same iterations and outcomes, and less CPU (measured:
+    # CHANGELOG.md, "Engine speed")
     "ipopt.mumps_permuting_scaling": 0,
 }
 

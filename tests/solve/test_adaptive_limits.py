@@ -12,12 +12,10 @@ from liftsim.problem.errors import SolveFailed
 from liftsim.problem.task import SEED_PRESET_TASK, SEED_TASK
 from liftsim.solve import solve_task
 
-# Where node-only checks break a limit between the sequences and "adaptive" holds it. Torque: the
-# seed lift, default settings, box 20, 24, 26, 28, 30, 32, 33, 34, 35 kg (docs/engine.md, "Limits
-# between the time sequences"): from 26 kg node-only checks leave the hip extensors over their
-# limit at t = 0.16 s, and up to 33 kg "adaptive" holds every limit; from 34 kg the node-only lift
-# already needs 0.97-1.02 of the ankle, knee and hip strength and the re-solves fail. At 32 and
-# 33 kg a torque is the only limit broken (below, the box also enters the shank): 32 kg.
+# Where node-only checks break a limit between the sequences and "adaptive" holds it
+# (docs/transcriptions.md, "Limits between the time sequences"; bench/limits_between.py writes
+# what each mode gives on these two). Torque: the seed lift, default settings, with the heaviest
+# box at which "adaptive" holds every limit and a torque is the only limit node-only checks break.
 # Collision: the seed preset with a 25 kg box enters the shank between the sequences.
 HEAVY = dict(copy.deepcopy(SEED_TASK), box={**SEED_TASK["box"], "mass": 32.0})
 COLLIDING = dict(copy.deepcopy(SEED_PRESET_TASK), box={**SEED_TASK["box"], "mass": 25.0})

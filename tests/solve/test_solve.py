@@ -194,7 +194,7 @@ def test_warm_start_from_seed_converges_in_fewer_iterations(seed_result):
     assert w["success"] and len(w["attempts"]) == 1 and w["attempts"][0]["initial_guess"] == "warm:x_opt"
     assert w["iterations"] < c["iterations"], (w["iterations"], c["iterations"])
     assert check_result_constraints(warm) == []
-    # (not asserted: the same local minimum; here the warm start ends 0.3 % lower than cold)
+    # (not asserted: the same local minimum; warm and cold need not land in the same basin)
     # deterministic: same task + same guess -> the same result bit for bit
     again = solve_task(PERTURBED, initial_guess=seed_result)
     assert again["solver"]["x_opt"] == w["x_opt"] and again["nodes"] == warm["nodes"]

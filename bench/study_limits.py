@@ -10,7 +10,7 @@ For the seed lift with box mass 4, 9 and 16 kg it solves, with the default setti
 It prints success, the peak L5/S1-site compression, the peak torque share of its limit (which
 joint), the end knee and hip angles and the peak hip torque.
 
-Run: .venv/bin/python bench/study_limits.py
+Run: .venv/bin/python bench/study_limits.py (writes docs/figures/limits_study.md)
 """
 
 from __future__ import annotations
@@ -60,4 +60,14 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import figures
+
+    with figures.tee(figures.FIGURES / "limits_study.md", "Torque limits: does the prediction respond to the load?",
+                     "The seed lift at 4, 9 and 16 kg: the default subject under the corrected and the previous limit set, "
+                     "and the seed preset's Table 3 body under the set as published and scaled by weight × height "
+                     "(docs/body.md, \"Strength\")."):
+        main()

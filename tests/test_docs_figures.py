@@ -16,27 +16,30 @@ DOCS = ROOT / "docs"
 # added to a doc fails the test until it is either written by a bench script or listed here as
 # a constant.
 CONSTANTS: dict[str, tuple[str, ...]] = {
-    "api.md": ("0.2 s", "0.3 s", "1.2 s", "0.5 s", "180°", "0.01°", "30°", "5°", "0.25 s"),
-    "body.md": ("101.97 kg", "40°", "20°", "6°", "150°", "120°", "30°", "72°", "143°"),
+    "api.md": ("0.2 s", "100 kB", "0.3 s", "1.2 s", "0.5 s", "180°", "0.01°", "30°", "5°", "0.25 s"),
+    "benchmarks.md": ("150 ms", "100 ms", "300 ms", "20 ms", "1 MB", "2 kB", "500 ms"),
+    "body.md": ("101.97 kg", "40°", "20°", "6°", "150°", "120°", "30°", "72°", "143°", "1.569×"),
     "calibration.md": ("90°", "0.05°", "1°"),
     "capacity.md": ("80°", "15°", "60°", "90°", "4.6°", "75 %", "50 %", "25 %", "0.05°"),
     "contract.md": ("90°", "180°"),
-    "deploy.md": ("0.25 s",),
+    "deploy.md": ("0.25 s", "100 ms"),
     "ergonomics.md": ("1.2 s", "2.54 cm", "0.4536 kg", "5 %", "4.6 %", "515.5 mm", "18.0 %", "145.7 mm", "11.17 %", "61.15 %", "63.8 %", "20.4 %", "8.0 %", "30 %", "81.68 kg", "99 %", "100 %", "1 %", "80 %"),
-    "frontend.md": ("0°", "5.0 kg", "10 %", "85 %", "0.1 s", "80 %", "99 %"),
-    "measurements.md": ("90°", "600°", "4°", "12°", "0.1°", "5°", "8°", "0.2 s"),
+    "frontend.md": ("0°", "5.0 kg", "51 kB", "22 kB", "10 %", "85 %", "0.5×", "150 ms", "0.1 s", "80 %", "99 %"),
+    "limits.md": ("50 ms", "200 ms", "100 ms", "500 ms"),
+    "measurements.md": ("90°", "600°", "100 kN", "2.5 kB", "4°", "12°", "0.1°", "5°", "8°", "0.2 s"),
     "model.md": ("90°", "180°", "101.97 kg", "6.6 cm", "5.2 cm", "20.7 cm", "3.1 cm", "1.1 mm", "2.0 s"),
-    "objective-fit.md": ("90°", "0.5°", "49°", "86°"),
+    "objective-fit.md": ("90°", "1.5×", "0.5°", "49°", "86°"),
     "objective.md": ("1 %", "16 %", "1.5 s"),
-    "overview.md": ("6.6 cm", "90°", "180°", "5.2 cm", "20.7 cm"),
-    "postures.md": ("3°", "2.2 cm", "5°", "4.5 cm", "1.2 s", "4°", "8°", "30 %", "70°"),
+    "overview.md": ("6.6 cm", "90°", "180°", "5.2 cm", "20.7 cm", "1.569×"),
+    "postures.md": ("3°", "2.2 cm", "5°", "4.5 cm", "1.2 s", "10 ms", "4°", "8°", "30 %", "70°"),
     "solving.md": ("90°", "0.5°", "2°", "0.1 %"),
     "transcriptions.md": ("2 %", "1°", "0.2 %", "0.05°", "0.5 mm", "0.01 mm"),
     "verification.md": ("90°", "180°", "0.2 s", "0.1 N·m", "2 %", "0.01 N", "4°", "0.1 mm", "0.5 N·m", "95 %", "0.8 s", "2.74 %", "2.9 %"),
-    "workplace.md": ("1.5°", "2.0 s", "0.5 kg", "0.1 s"),
+    "workplace.md": ("1.5°", "1.5×", "2.0 s", "0.5 kg", "0.1 s"),
 }
 GENERATED_ONLY = sorted([p.name for p in DOCS.glob("*.md")]) + ["../README.md"]
-FIGURE = re.compile(r"\b\d+\.\d+ ?(?:°|cm|mm|s|N|%|kg|N·m)(?=[\s,.;)]|$)|\b\d+ ?(?:°|%)(?=[\s,.;)]|$)")
+FIGURE = re.compile(r"\b\d+\.\d+ ?(?:°|cm|mm|s|N|%|kg|N·m)(?=[\s,.;)]|$)|\b\d+ ?(?:°|%)(?=[\s,.;)]|$)"
+                    r"|\b\d+(?:\.\d+)? ?(?:ms|kN|kB|MB)(?=[\s,.;)]|$)|\b\d+\.\d+×")
 
 
 def test_every_figures_link_resolves():
@@ -80,4 +83,5 @@ def test_every_constant_listed_is_in_its_doc():
 
 def test_the_figure_pattern_catches_a_copied_figure():
     assert FIGURE.findall("mean 4.4 deg, 9.4° and 12 % and 0.57 cm.") == ["9.4°", "12 %", "0.57 cm"]
+    assert FIGURE.findall("p99 106 ms, 4.4 kN, 43.4 kB and 1.07× the limit") == ["106 ms", "4.4 kN", "43.4 kB", "1.07×"]
     assert FIGURE.findall("seed eq. (13), Table 5, 2026-12-22") == []

@@ -1,4 +1,5 @@
-"""Run every benchmark in turn (`make bench`); each prints its own medians and ratios."""
+"""Run every benchmark in turn (`make bench`); each prints its own medians and ratios and writes them to
+its file under docs/figures/ (docs/benchmarks.md)."""
 
 from __future__ import annotations
 

@@ -4,7 +4,8 @@
     .venv/bin/python bench/capable_mass.py [--out docs/figures/capable_mass.md]
 
 1. The default solve (`solve_task` with only the box mass changed) at 2 to 24 kg: outcome,
-   Ipopt iterations, wall time, the structure that solved it, knee and trunk–thigh angles at
+   Ipopt iterations (on a collocation fallback: the paper's that failed + the grid's), wall time,
+   the structure that solved it, knee and trunk–thigh angles at
    lift-off and placement, percent capable of women and men.
 2. At 16, 18 and 20 kg, other local optima of the same task: the paper transcription from its
    own guesses (multistart 3) and by continuation in the box mass (each kilogram from 12 kg
@@ -116,7 +117,8 @@ def sweep_rows() -> list[list[object]]:
         s = r["solver"]
         off, on = _angles(r)
         w, mn = _capable(r)
-        rows.append([f"{m:g}", s["outcome"], s["iterations"], f"{time.perf_counter() - t0:.1f}", s["structure_key"],
+        its = s["iterations"] if "paper_iterations" not in s else f"{s['paper_iterations']} + {s['iterations']}"
+        rows.append([f"{m:g}", s["outcome"], its, f"{time.perf_counter() - t0:.1f}", s["structure_key"],
                      off, on, w, mn, f"{continuous_objective(r):.2f}"])
     return rows
 
@@ -172,6 +174,8 @@ def main() -> None:
     basins = table(["box, kg", "motion", "objective (its transcription)", "(10/T)∫L dt", "lift-off knee, trunk–thigh",
                     "placement knee, trunk–thigh", "women % (joint, t)", "men % (joint, t)"], basin_rows())
     lines = ["## The default solve", "", *sweep, "",
+             "Iterations \"a + b\": the paper transcription's a, every guess and continuation failing, then the "
+             "collocation fallback's b.", "",
              "A refused mass: its reason (the static bound of problem/static_bound.py) in the last columns.", "",
              "## Local optima of the same task at 16, 18 and 20 kg", "", *basins]
     print("\n".join(lines))

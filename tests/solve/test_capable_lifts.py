@@ -1,7 +1,6 @@
 """Percent capable on solved lifts: the physics a reader expects of it (analysis/capable.py)."""
 
 import copy
-import time
 
 import numpy as np
 import pytest
@@ -28,27 +27,26 @@ NOT_MONOTONE = ("percent capable rises above 16 kg: the objective does not see p
 
 @pytest.fixture(scope="module")
 def outcomes():
-    """mass → (result or None, the SolveFailed or None, wall time s)."""
+    """mass → (result or None, the SolveFailed or None)."""
     out = {}
     for m in MASSES_KG:
         task = copy.deepcopy(FLOOR_TO_BENCH)
         task["box"]["mass"] = m
-        t0 = time.perf_counter()
         try:
-            out[m] = (solve_task(task), None, time.perf_counter() - t0)
+            out[m] = (solve_task(task), None)
         except SolveFailed as e:
-            out[m] = (None, e, time.perf_counter() - t0)
+            out[m] = (None, e)
     return out
 
 
 @pytest.fixture(scope="module")
 def sweep(outcomes):
     """The solved masses' results."""
-    return {m: r for m, (r, _, _) in outcomes.items() if r is not None}
+    return {m: r for m, (r, _) in outcomes.items() if r is not None}
 
 
 def test_the_heavy_end_is_refused_before_any_motion_by_a_static_bound(outcomes):
-    refused = [m for m, (r, _, _) in outcomes.items() if r is None]
+    refused = [m for m, (r, _) in outcomes.items() if r is None]
     assert refused, "every mass up to 24 kg solves: the static bound no longer refuses the heavy end"
     assert refused == list(MASSES_KG[MASSES_KG.index(refused[0]):]), f"refused: {refused}"  # once refused, all heavier
     for m in refused:

@@ -3756,9 +3756,12 @@ components:
           title: Target
           description: 'what the lever aimed at: "warn" where acceptable is out of reach along it'
         job:
-          type: string
+          anyOf:
+          - type: string
+          - type: 'null'
           title: Job
-          description: the job that solved the changed task (open it as any job)
+          description: the job that solved the changed task (open it as any job); null once that job was
+            deleted
         solves:
           type: integer
           title: Solves

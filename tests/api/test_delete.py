@@ -6,9 +6,9 @@ Before, both answered 405: nothing could be removed."""
 from __future__ import annotations
 
 import pytest
-from sqlalchemy import func, select
+from sqlalchemy import func, select, update
 
-from liftsim.db import queue
+from liftsim.db import queue, redesigns
 from liftsim.db.engine import read_session, write_session
 from liftsim.db.models import Job, Result, Sweep
 from liftsim.problem.task import SEED_TASK
@@ -114,3 +114,33 @@ def test_allow_names_delete_on_a_job_and_a_sweep(api):
         r = api.put(path, headers=ALICE)
         assert r.status_code == 405
         assert {m.strip() for m in r.headers["allow"].split(",")} == methods, path
+
+
+def test_a_deleted_suggestion_leaves_its_redesign_without_a_link(api):
+    """Deleting one suggestion's job (a solve whose parent is the job redesigned) keeps the
+    suggestion in the parent's result and in its redesign, with `job` null, ETag new; the other
+    suggestion keeps its link."""
+    import json
+
+    parent = _submit(api)
+    _finish(api, parent)
+    with write_session(_url(api)) as s:
+        kids = [queue.enqueue(s, {**SEED_TASK, "name": f"suggestion {k}"}, "alice", parent_id=parent)[0].id for k in range(2)]
+        driver = redesigns.create(s, s.get(Job, parent), ["box.mass", "end.x"], 2, 3).id
+        items = [{"field": f, "value": v, "level": "warn", "target": "warn", "job": k}
+                 for f, v, k in (("box.mass", 6.0, kids[0]), ("end.x", 0.5, kids[1]))]
+        res = s.get(Result, parent)
+        res.result_json = json.dumps({"stored": True, "analysis": {"redesign": items}})
+        s.add(Result(job_id=driver, result_json=json.dumps({"suggestions": [{**it, "solves": 1, "exact": True} for it in items],
+                                                            "text": "caution"}), etag='"d"', scene=None,
+                     created_at=res.created_at))
+        s.execute(update(Job).where(Job.id == driver).values(status="succeeded"))
+    before = api.get(f"/api/v1/jobs/{parent}/result", headers=ALICE).headers["etag"]
+    assert api.delete(f"/api/v1/jobs/{kids[0]}", headers=ALICE).status_code == 204
+    after = api.get(f"/api/v1/jobs/{parent}/result", headers=ALICE)
+    assert [it["job"] for it in after.json()["analysis"]["redesign"]] == [None, kids[1]]
+    assert after.headers["etag"] != before
+    redesign = api.get(f"/api/v1/jobs/{parent}/redesign", headers=ALICE)
+    assert redesign.status_code == 200, redesign.text
+    assert [it["job"] for it in redesign.json()["suggestions"]] == [None, kids[1]]
+    assert api.get(f"/api/v1/jobs/{kids[1]}", headers=ALICE).status_code == 200

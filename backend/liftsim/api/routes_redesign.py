@@ -45,7 +45,8 @@ class Suggestion(BaseModel):
     level: Literal["ok", "warn", "high", "bad"] = Field(description="the verdict of that changed task, solved cold")
     target: Literal["ok", "warn"] = Field(description='what the lever aimed at: "warn" where acceptable is out of '
                                                       "reach along it")
-    job: str = Field(description="the job that solved the changed task (open it as any job)")
+    job: str | None = Field(description="the job that solved the changed task (open it as any job); null once "
+                                        "that job was deleted")
     solves: int = Field(description="solves this lever took")
     exact: bool = Field(description="true: the smallest step on the lever's grid (the bisection closed)")
 

@@ -348,6 +348,35 @@ def cancel(session: Session, job_id: str, owner: str | None = None) -> Job:
     return job
 
 
+def _unlink_suggestions(session: Session, owner: str, ids: list[str]) -> None:
+    """A redesign's suggestion deleted on its own: the redesigned job's result and its redesign's
+    keep the suggestion with `job` null (as the CLI's are), so no link leads to a deleted job."""
+    gone = set(ids)
+    children = session.execute(select(Job.id, Job.parent_id).where(Job.id.in_(ids), Job.parent_id.is_not(None))).all()
+    by_parent: dict[str, set[str]] = {}
+    for child, parent in children:
+        if parent not in gone:
+            by_parent.setdefault(parent, set()).add(child)
+    for parent, unlinked in by_parent.items():
+        drivers = session.scalars(select(Job.id).where(Job.parent_id == parent, Job.owner == owner,
+                                                       Job.kind == JobKind.redesign))
+        for holder, key in [(parent, "analysis"), *((d, "suggestions") for d in drivers)]:
+            text = session.scalar(select(Result.result_json).where(Result.job_id == holder))
+            if text is None:
+                continue
+            data = json.loads(text)
+            items = (data.get("analysis") or {}).get("redesign") if key == "analysis" else data.get("suggestions")
+            hit = [it for it in items or [] if isinstance(it, dict) and it.get("job") in unlinked]
+            if not hit:
+                continue
+            for it in hit:
+                it["job"] = None
+            text = json.dumps(data, separators=(",", ":"), allow_nan=False)
+            etag = '"' + hashlib.sha256(text.encode()).hexdigest() + '"'
+            session.execute(update(Result).where(Result.job_id == holder).values(result_json=text, etag=etag)
+                            .execution_options(synchronize_session=False))
+
+
 def delete_jobs(session: Session, owner: str, *, job_ids: list[str] | None = None, sweep_id: str | None = None,
                 calibration_id: str | None = None) -> int:
     """Remove `owner`'s jobs (by id, or every job of a sweep or of a calibration) with their results and scenes;
@@ -366,6 +395,7 @@ def delete_jobs(session: Session, owner: str, *, job_ids: list[str] | None = Non
         return 0
     # a redesign's jobs (its driver, search solves and suggestions' solves) go with the job redesigned
     ids += list(session.scalars(select(Job.id).where(Job.parent_id.in_(ids), Job.owner == owner)))
+    _unlink_suggestions(session, owner, ids)
     session.execute(delete(Result).where(Result.job_id.in_(ids)).execution_options(synchronize_session=False))
     res = session.execute(delete(Job).where(Job.id.in_(ids), Job.owner == owner).execution_options(synchronize_session=False))
     return res.rowcount

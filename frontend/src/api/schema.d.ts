@@ -1716,9 +1716,9 @@ export interface components {
             target: "ok" | "warn";
             /**
              * Job
-             * @description the job that solved the changed task (open it as any job)
+             * @description the job that solved the changed task (open it as any job); null once that job was deleted
              */
-            job: string;
+            job: string | null;
             /**
              * Solves
              * @description solves this lever took

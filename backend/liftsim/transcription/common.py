@@ -236,6 +236,7 @@ def ik_posture(P: np.ndarray, which: str, rom: tuple[np.ndarray, np.ndarray], no
     lbg = np.r_[np.zeros(2), con.clearance_lower_bounds(2)[: con.N_CLEARANCES]]  # a resting box: contact
     ubg = np.r_[np.zeros(2), np.full(ng - 2, np.inf)]
     sol = solver(x0=np.clip(qn, lo, hi), p=np.r_[Pw, qn], lbx=lo, ubx=hi, lbg=lbg, ubg=ubg)
+    _IK["success"] = bool(solver.stats()["success"])
     return np.asarray(sol["x"]).ravel()
 
 
@@ -244,7 +245,7 @@ def ik_at(P: np.ndarray, wrist_xy, rom, nominal_deg) -> np.ndarray | None:
     Pw = np.array(P, dtype=float)
     Pw[con.PARAM_INDEX["start"]] = wrist_xy
     q = ik_posture(Pw, "start", rom, nominal_deg)
-    return q if _IK["solver"].stats()["success"] else None
+    return q if _IK["success"] else None
 
 
 VIA_MARGIN_M = 0.03  # how far the guessed box path clears a surface's edge and top
@@ -281,9 +282,19 @@ def via_postures(rt, qs: np.ndarray, qe: np.ndarray, s_knots: np.ndarray) -> np.
     return out
 
 
-def ik_pairs_lazy(rt):
+def ik_pairs_lazy(rt, converged_first: bool = False):
     """(q_start, q_end) for each nominal pair in NOMINAL_PAIRS_DEG, lazily (fallback postures
     computed only when asked for); the IK keeps observed postures' joints at their given angles
-    (their bounds, rt.end_bounds)."""
+    (their bounds, rt.end_bounds). `converged_first`: a pair whose start or end IK did not
+    converge (a posture Ipopt stopped at, not one on the target) comes after the pairs whose
+    IK did, in their order; the order depends on the task alone."""
+    later = []
     for a, b in NOMINAL_PAIRS_DEG:
-        yield ik_posture(rt.P, "start", rt.end_bounds("start"), a), ik_posture(rt.P, "end", rt.end_bounds("end"), b)
+        qs = ik_posture(rt.P, "start", rt.end_bounds("start"), a)
+        ok = _IK["success"]
+        qe = ik_posture(rt.P, "end", rt.end_bounds("end"), b)
+        if converged_first and not (ok and _IK["success"]):
+            later.append((qs, qe))
+            continue
+        yield qs, qe
+    yield from later

@@ -373,7 +373,7 @@ class Paper(Transcription):
         """IK start/end postures, the interior knots by IK of via points around the surfaces
         (transcription.common.via_postures; linear interpolation where no surface is in the
         way), torques from inverse dynamics of that motion; later guesses only if needed."""
-        for qs, qe in ik_pairs_lazy(rt):
+        for qs, qe in ik_pairs_lazy(rt, converged_first=True):
             Cn = via_postures(rt, qs, qe, KNOTS)
             x0 = np.r_[Cn.ravel(order="F"), np.zeros(5 * N_SEQUENCES)]
             qn, qdn, qddn = self.dense(x0, rt.P, self.node_times(x0, rt.P))

@@ -223,9 +223,12 @@ def _ik_solver():
     return _IK["solver"], _IK["ng"]
 
 
-def ik_posture(P: np.ndarray, which: str, rom: tuple[np.ndarray, np.ndarray], nominal_deg=None) -> np.ndarray:
+def ik_posture(P: np.ndarray, which: str, rom: tuple[np.ndarray, np.ndarray], nominal_deg=None,
+               restarts: bool = False) -> np.ndarray:
     """Joint angles (rad) within `rom` (lo, hi) putting the wrist on the `which` target, nearest
-    the nominal posture."""
+    the nominal posture. `restarts`: where Ipopt does not converge from the nominal posture
+    (it can stall against a surface's rows from there), the same problem from each fallback
+    nominal posture in turn, the first that converges."""
     solver, ng = _ik_solver()
     Pw = np.array(P, dtype=float)
     Pw[con.PARAM_INDEX["start"]] = P[con.PARAM_INDEX[which]]
@@ -237,7 +240,13 @@ def ik_posture(P: np.ndarray, which: str, rom: tuple[np.ndarray, np.ndarray], no
     ubg = np.r_[np.zeros(2), np.full(ng - 2, np.inf)]
     sol = solver(x0=np.clip(qn, lo, hi), p=np.r_[Pw, qn], lbx=lo, ubx=hi, lbg=lbg, ubg=ubg)
     _IK["success"] = bool(solver.stats()["success"])
-    return np.asarray(sol["x"]).ravel()
+    first = np.asarray(sol["x"]).ravel()
+    for x0 in [np.radians(q) for pair in NOMINAL_PAIRS_DEG[1:] for q in pair] if restarts else ():
+        if _IK["success"]:
+            break
+        sol = solver(x0=np.clip(x0, lo, hi), p=np.r_[Pw, qn], lbx=lo, ubx=hi, lbg=lbg, ubg=ubg)
+        _IK["success"] = bool(solver.stats()["success"])
+    return np.asarray(sol["x"]).ravel() if _IK["success"] else first
 
 
 def ik_at(P: np.ndarray, wrist_xy, rom, nominal_deg) -> np.ndarray | None:
@@ -287,14 +296,17 @@ def ik_pairs_lazy(rt, converged_first: bool = False):
     computed only when asked for); the IK keeps observed postures' joints at their given angles
     (their bounds, rt.end_bounds). `converged_first`: a pair whose start or end IK did not
     converge (a posture Ipopt stopped at, not one on the target) comes after the pairs whose
-    IK did, in their order; the order depends on the task alone."""
+    IK did, in their order, its IK restarted from the other nominal postures (`ik_posture`
+    restarts); the order depends on the task alone."""
     later = []
     for a, b in NOMINAL_PAIRS_DEG:
         qs = ik_posture(rt.P, "start", rt.end_bounds("start"), a)
         ok = _IK["success"]
         qe = ik_posture(rt.P, "end", rt.end_bounds("end"), b)
         if converged_first and not (ok and _IK["success"]):
-            later.append((qs, qe))
+            later.append((a, b))
             continue
         yield qs, qe
-    yield from later
+    for a, b in later:
+        yield (ik_posture(rt.P, "start", rt.end_bounds("start"), a, restarts=True),
+               ik_posture(rt.P, "end", rt.end_bounds("end"), b, restarts=True))

@@ -100,6 +100,7 @@ def run_one(task: dict) -> dict:
             "solve_time_s": s["solve_time_s"] + s.get("paper_solve_time_s", 0.0),
             "cpu_s": time.process_time() - c0, "wall_s": time.perf_counter() - t0, "reason": s.get("reason", ""),
             "via": via, "level": r["analysis"]["overall"]["level"], "where": where_iterations(s),
+            "n_rounds": len((s.get("refinement") or {}).get("rounds", [])),
             "q": {j: np.asarray(v) for j, v in r["trajectory"]["joint_angles_deg"].items()}}
 
 
@@ -210,10 +211,37 @@ def _markdown(rows, sums, seed, paths, load0, load1) -> list[str]:
         vals = [seed[p][key] for p in paths]
         lines.append(f"| {label} | " + " | ".join(f"{v:.3g}" if key != "iterations" else f"{v:.0f}" for v in vals)
                      + (f" | {vals[1] / vals[0]:.2f}× |" if both else " |"))
+    lines += _breakdown(rows[paths[0]], paths[0])
     lines += ["", "*Failed guesses*: the paper transcription's own guesses that did not give the motion (all of them "
               "when a continuation or the collocation grid did); *first solve* and *rounds*: the node-only solve and "
               "the limit-check rounds (liftsim/refine.py) of the guess that did; *continuation*: the neighbours' "
               "solves and the warm starts from them; *collocation*: the fallback grids' solves.", ""]
+    return lines
+
+
+def _breakdown(rows: list[dict], label: str) -> list[str]:
+    """Where the iterations go, per variant (path `label`), and the medians over the solved ones:
+    the typical variant, not only the slowest."""
+    solved = [r for r in rows if r["outcome"] == "solved"]
+    lines = ["", f"## Where the iterations go, per variant ({label})", "",
+             "| box kg | placed cm out | duration s | iterations | " + " | ".join(WHERE)
+             + " | number of rounds | ms per iteration (Ipopt) | CPU s of solve_task |", "|" + "---|" * (7 + len(WHERE))]
+    for r in rows:
+        lines.append(f"| {r['mass_kg']:g} | {r['out_cm']:.0f} | {r['duration_s']:g} | {r['iterations']} | "
+                     + " | ".join(str(r["where"][w]) for w in WHERE)
+                     + f" | {r['n_rounds']} | {1000 * r['solve_time_s'] / max(r['iterations'], 1):.1f} | {r['cpu_s']:.2f} |")
+    if solved:
+        med = lambda k: float(np.median([r[k] for r in solved]))  # noqa: E731
+        lines.append(f"| median (solved) | | | {med('iterations'):.0f} | "
+                     + " | ".join(f"{np.median([r['where'][w] for r in solved]):.0f}" for w in WHERE)
+                     + f" | {med('n_rounds'):.0f} | {float(np.median([1000 * r['solve_time_s'] / max(r['iterations'], 1) for r in solved])):.1f}"
+                     + f" | {med('cpu_s'):.2f} |")
+        typical = sorted(solved, key=lambda r: r["iterations"])[len(solved) // 2]
+        share = {w: typical["where"][w] / max(typical["iterations"], 1) for w in WHERE}
+        lines += ["", f"The median variant by iterations ({typical['mass_kg']:g} kg, {typical['out_cm']:.0f} cm, "
+                  f"{typical['duration_s']:g} s): {typical['iterations']} iterations, "
+                  + ", ".join(f"{w} {100 * share[w]:.0f} %" for w in WHERE if typical["where"][w])
+                  + f", in {typical['n_rounds']} limit-check rounds."]
     return lines
 
 

@@ -39,9 +39,13 @@ SLOT_MARGINS = (2e-3, np.radians(0.05), 5e-4, 5e-4)
 # the check-slot solvers re-solve from a converged solution and its multipliers: barrier and
 # pushes chosen on 20 random-suite lifts and the two posture-check lifts, checked on 20 others
 # (docs/engine.md, "Speed"; mu_init 1e-5 and pushes 1e-6 before)
+# METIS ordering in MUMPS for the slot solvers: each slot row couples all 25 control points,
+# and on their KKT systems METIS factorises in about 30 % less CPU than MUMPS's automatic choice
+# with the same iterations (bench/bench_orderings.py); the node-only solver keeps the
+# automatic choice, with which it takes fewer iterations
 SLOT_WARM_START_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-4,
                            "ipopt.warm_start_bound_push": 1e-4, "ipopt.warm_start_mult_bound_push": 1e-4,
-                           "ipopt.warm_start_slack_bound_push": 1e-4}
+                           "ipopt.warm_start_slack_bound_push": 1e-4, "ipopt.mumps_pivot_order": 5}
 KNOTS = np.linspace(0.0, 1.0, N_CONTROL)
 _H = KNOTS[1] - KNOTS[0]
 

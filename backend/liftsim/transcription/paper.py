@@ -39,6 +39,11 @@ SLOT_MARGINS = (2e-3, np.radians(0.05), 5e-4, 5e-4)
 # the check-slot solvers re-solve from a converged solution and its multipliers: barrier and
 # pushes chosen on 20 random-suite lifts and the two posture-check lifts, checked on 20 others
 # (docs/engine.md, "Speed"; mu_init 1e-5 and pushes 1e-6 before)
+# the node-only NLP (limit_checks "adaptive" first solves and "nodes") from an IK guess: on the 27
+# floor-to-bench variants (bench/bench_variants.py) every converged solve took at most 104
+# iterations and on the 50 random-suite lifts 41; a guess still going at 300 is given up for the
+# next one rather than run to Ipopt's 1000
+NODE_ONLY_OPTIONS = {"ipopt.max_iter": 300}
 # METIS ordering in MUMPS for the slot solvers: each slot row couples all 25 control points,
 # and on their KKT systems METIS factorises in about 30 % less CPU than MUMPS's automatic choice
 # with the same iterations (bench/bench_orderings.py); the node-only solver keeps the
@@ -349,7 +354,8 @@ class Paper(Transcription):
         self.x_blocks = {"control_points": slice(0, 5 * N_CONTROL), "tau": slice(5 * N_CONTROL, x.shape[0])}
         # re-solves from a converged solution and its multipliers (liftsim.refine)
         self._compile(name, x, P, f, g, extra_p=S if n_slots else None,
-                      options=SLOT_WARM_START_OPTIONS if n_slots else None, t0=t0, local=local)
+                      options=SLOT_WARM_START_OPTIONS if n_slots else None if dense_limits or capacity
+                      else NODE_ONLY_OPTIONS, t0=t0, local=local)
 
     def variable_bounds(self, rt):
         lo_t, hi_t = cap.net_torque_bounds(rt)

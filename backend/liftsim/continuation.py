@@ -19,6 +19,11 @@ from liftsim.problem.task import DURATION_MAX_S
 
 SLOWER = 1.5
 LIGHTER = 0.5
+# iterations of any one solve of a warm start from a neighbour: one that needs more is not near its
+# neighbour and is given up for the next neighbour (on the floor-to-bench variants,
+# bench/bench_variants.py, the warm starts that gave a motion took at most 147 in all, their rounds
+# included; those that did not ran their rounds to Ipopt's 1000)
+WARM_MAX_ITER = 300
 
 
 def neighbours(task) -> list[tuple[str, Any]]:
@@ -54,7 +59,8 @@ def continue_from_neighbours(run: dict, built, rt, progress: Callable | None, sl
         attempts += [{**a, "initial_guess": f"neighbour ({label}): {a['initial_guess']}"} for a in near["attempts"]]
         if near["best"]["success"]:
             # the warm start alone: the task's own IK guesses already failed
-            warm = solve_guesses(built, rt, near["best"]["x"], 1, progress, slot_solver, ik_fallback=False)
+            warm = solve_guesses(built, rt, near["best"]["x"], 1, progress, slot_solver, ik_fallback=False,
+                                 max_iter=WARM_MAX_ITER)
             solve_s, guess_s = solve_s + warm["solve_time_s"], guess_s + warm["guess_time_s"]
             attempts += [{**a, "initial_guess": f"warm from neighbour ({label})"} for a in warm["attempts"]]
             entry.update(success=warm["best"]["success"], iterations=warm["best"]["iterations"])

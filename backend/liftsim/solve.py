@@ -9,6 +9,7 @@ Every result, a failed one included, carries its `analysis` (liftsim.analysis.an
 
 from __future__ import annotations
 
+import functools
 import time
 from typing import Any, Callable
 
@@ -71,17 +72,18 @@ def get_solver(key: str) -> tuple[Transcription, bool]:
     return built, False
 
 
-def _run(built: Transcription, x0, P, bounds, progress, **warm) -> tuple[dict, dict, float]:
-    """One Ipopt solve; `warm` may carry lam_x0, lam_g0 (multipliers of a previous solve)."""
+def _run(built: Transcription, x0, P, bounds, progress, max_iter: int | None = None, **warm) -> tuple[dict, dict, float]:
+    """One Ipopt solve; `warm` may carry lam_x0, lam_g0 (multipliers of a previous solve);
+    `max_iter`: stop (unconverged) after that many iterations, below the solver's own limit."""
     lbx, ubx, lbg, ubg = bounds
     cb = built.callback
-    cb.progress, cb.lbg, cb.ubg, cb.iteration = progress, lbg, ubg, 0
+    cb.progress, cb.lbg, cb.ubg, cb.iteration, cb.max_iter = progress, lbg, ubg, 0, max_iter
     t0 = time.perf_counter()
     try:
         sol = built.solver(x0=x0, p=built.full_params(P) if len(P) == con.N_PARAMS else P,
                            lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, **warm)
     finally:
-        cb.progress = None
+        cb.progress, cb.max_iter = None, None
     return sol, dict(built.solver.stats()), time.perf_counter() - t0
 
 
@@ -144,13 +146,14 @@ def slot_solver_of(key: str, on_build: Callable[[float], None] | None = None):
 
 def solve_guesses(built: Transcription, rt, x_warm=None, multistart: int = 1, progress=None,
                   slot_solver: Callable[[int], Transcription] | None = None,
-                  ik_fallback: bool = True) -> dict[str, Any]:
+                  ik_fallback: bool = True, max_iter: int | None = None) -> dict[str, Any]:
     """The solves of one task: the warm start (if any), then the deterministic IK guesses, each
     only after the previous failed (or the first `multistart` of them all); for limit_checks
     "adaptive" (`slot_solver` given), constraint generation after each converged solve. Returns
     the best run (converged first, then lowest objective: x, f, label, success, status,
     iterations, refinement), every attempt, and the solve and guess times. `ik_fallback` False:
-    the warm start alone (a continuation step, liftsim.continuation)."""
+    the warm start alone (a continuation step, liftsim.continuation); `max_iter`: each Ipopt solve
+    (the first and every limit-check round) stops unconverged after that many iterations."""
     bounds = built.bounds(rt)
     attempts = []
     total_solve = 0.0
@@ -158,20 +161,21 @@ def solve_guesses(built: Transcription, rt, x_warm=None, multistart: int = 1, pr
     guesses = _guesses(built, rt, x_warm)
     best = None
     n_tries = max(MAX_ATTEMPTS, multistart) + (x_warm is not None) if ik_fallback or x_warm is None else 1
+    run = _run if max_iter is None else functools.partial(_run, max_iter=max_iter)
     for i in range(n_tries):
         t_guess = time.perf_counter()
         label, x0 = next(guesses, (None, None))
         guess_time += time.perf_counter() - t_guess
         if x0 is None:
             break
-        sol_i, stats_i, dt = _run(built, x0, rt.P, bounds, progress)
+        sol_i, stats_i, dt = run(built, x0, rt.P, bounds, progress)
         total_solve += dt
         out = {"x": np.asarray(sol_i["x"]).ravel(), "f": float(sol_i["f"]), "label": label,
                "success": bool(stats_i["success"]), "status": stats_i["return_status"],
                "iterations": int(stats_i["iter_count"]), "refinement": None}
         if slot_solver is not None and out["success"]:  # limit_checks "adaptive" (liftsim.refine)
             sizes = refine.CAPACITY_SLOT_SIZES if rt.strength_held else refine.SLOT_SIZES
-            out["x"], out["refinement"], out["success"] = refine.hold_everywhere(_run, built, slot_solver, sol_i, rt,
+            out["x"], out["refinement"], out["success"] = refine.hold_everywhere(run, built, slot_solver, sol_i, rt,
                                                                                  progress, sizes)
             rounds = out["refinement"]["rounds"]
             out["f"] = out["refinement"]["objective"]

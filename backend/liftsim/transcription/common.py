@@ -45,6 +45,7 @@ class ProgressCallback(ca.Callback):
         self.lbg = np.zeros(ng)
         self.ubg = np.zeros(ng)
         self.iteration = 0
+        self.max_iter: int | None = None  # per solve: stop Ipopt after this many iterations
         self.construct(name, {})
 
     def get_n_in(self):
@@ -77,7 +78,7 @@ class ProgressCallback(ca.Callback):
                            "objective": float(arg[ca.nlpsol_out().index("f")]),
                            "inf_pr": float(viol.max()) if viol.size else 0.0})
         self.iteration += 1
-        return [0]
+        return [1 if self.max_iter is not None and self.iteration > self.max_iter else 0]
 
 
 # A bound of a constraint block: a number or array, or a function of (resolved task, context)

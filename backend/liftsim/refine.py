@@ -50,6 +50,10 @@ _COLLISION_SCORE_M = 0.01  # 1 cm of penetration ranks with 1 % of a torque scal
 # Without it (EXCHANGE False, the rounds before) such a lift fails with limits not held.
 NEAR = (0.02, np.radians(1.0), 0.003, 0.002)
 EXCHANGE = True
+# a round still going after this many iterations is stopped and solved again from the same start
+# by the retry solver (transcription/paper.py, SLOT_RETRY_OPTIONS); on the 27 floor-to-bench
+# variants (bench/bench_variants.py) every other round converged within 124
+ROUND_MAX_ITER = 150
 
 
 def sample_violations(built, x, rt) -> dict:
@@ -166,18 +170,19 @@ def _warm(sol, built) -> dict:
     return {"lam_x0": np.asarray(sol["lam_x"]).ravel(), "lam_g0": lam_g}
 
 
-def hold_everywhere(run, built, slot_solver, sol, rt, progress=None, sizes=SLOT_SIZES):
+def hold_everywhere(run, built, slot_solver, sol, rt, progress=None, sizes=SLOT_SIZES, retry: bool = True):
     """Constraint generation from a solution `sol` of the node-only NLP `built` (same design
     vector and spline as the slot solvers). `slot_solver(n)` gives a compiled slot solver with at
     least n slots (one of SLOT_SIZES), built when first asked for; `run(built, x0, p, bounds,
     progress, **warm)` solves once (liftsim.solve._run). Returns (x, report, ok): the final design
     vector, what was done (with the objective at that vector), and whether every check sample meets
-    every limit."""
+    every limit. `retry` (without a budget of its own for every solve, liftsim.solve solve_guesses
+    `max_iter`): a round past ROUND_MAX_ITER iterations is solved again by `slot_solver(n, retry=True)`."""
     x, f = np.asarray(sol["x"]).ravel(), float(sol["f"])
     viol = sample_violations(built, x, rt)
     times: list[float] = []
     rounds = []
-    while viol["score"].max() > 0 and len(rounds) < MAX_ROUNDS:
+    while viol["score"].max() > 0 and sum(not r.get("retried") for r in rounds) < MAX_ROUNDS:
         added = new_check_times(viol, times, sizes[-1] - len(times))
         if not added and EXCHANGE:  # the slots are full: free the slack ones, then try again
             kept = still_near(viol, times)
@@ -189,7 +194,16 @@ def hold_everywhere(run, built, slot_solver, sol, rt, progress=None, sizes=SLOT_
         times = times + added
         built = slot_solver(next(n for n in sizes if n >= len(times)))
         bounds = built.bounds(rt, slot_times_s=times)
-        sol, stats, dt = run(built, x, built.full_params(rt.P, times), bounds, progress, **_warm(sol, built))
+        warm = _warm(sol, built)
+        sol_r, stats, dt = run(built, x, built.full_params(rt.P, times), bounds, progress,
+                               **({"max_iter": ROUND_MAX_ITER} if retry else {}), **warm)
+        if retry and stats["return_status"] == "User_Requested_Stop":  # again, with the larger barrier
+            rounds.append({"check_times_s": list(times), "iterations": int(stats["iter_count"]),
+                           "status": stats["return_status"], "success": False, "solve_time_s": dt,
+                           "retried": True})
+            built = slot_solver(built.n_slots, retry=True)
+            sol_r, stats, dt = run(built, x, built.full_params(rt.P, times), bounds, progress, **warm)
+        sol = sol_r
         rounds.append({"check_times_s": list(times), "iterations": int(stats["iter_count"]),
                        "status": stats["return_status"], "success": bool(stats["success"]),
                        "solve_time_s": dt})
@@ -197,7 +211,7 @@ def hold_everywhere(run, built, slot_solver, sol, rt, progress=None, sizes=SLOT_
             break
         x, f = np.asarray(sol["x"]).ravel(), float(sol["f"])
         viol = sample_violations(built, x, rt)
-    ok = bool(viol["score"].max() == 0) and all(r["success"] for r in rounds)
+    ok = bool(viol["score"].max() == 0) and all(r["success"] for r in rounds if not r.get("retried"))
     report = {"check_samples": CHECK_SAMPLES, "rounds": rounds, "check_times_s": times,
               "max_slots": sizes[-1], "holds_everywhere": ok, "worst_remaining": viol["worst"],
               "objective": f}

@@ -45,11 +45,13 @@ def _split_capacity(key: str) -> tuple[str, bool]:
     return (head, True) if last == CAPACITY_SUFFIX else (key, False)
 
 
-def _slots_key(key: str, n_slots: int) -> str:
-    """The key of a check-slot solver that limit_checks "adaptive" re-solves with."""
+def _slots_key(key: str, n_slots: int, retry: bool = False) -> str:
+    """The key of a check-slot solver that limit_checks "adaptive" re-solves with (`retry`: the
+    one with a larger barrier for a round that did not converge, liftsim.refine)."""
     key, capacity = _split_capacity(key)
     kind, n_nodes, family, _ = parse_structure_key(key)
-    return f"{kind}/{n_nodes}/{family}/slots/{n_slots}" + (f"/{CAPACITY_SUFFIX}" if capacity else "")
+    return (f"{kind}/{n_nodes}/{family}/slots/{n_slots}" + ("/retry" if retry else "")
+            + (f"/{CAPACITY_SUFFIX}" if capacity else ""))
 
 
 def get_solver(key: str) -> tuple[Transcription, bool]:
@@ -63,7 +65,8 @@ def get_solver(key: str) -> tuple[Transcription, bool]:
     tma = family == "tma_constraint"
     if kind == "paper":
         built = paper.Paper(tma_constraint=tma, dense_limits=extra == ("dense",),
-                            n_slots=int(extra[1]) if extra[:1] == ("slots",) else 0, capacity=capacity)
+                            n_slots=int(extra[1]) if extra[:1] == ("slots",) else 0, capacity=capacity,
+                            retry=extra[2:3] == ("retry",))
     elif kind == "collocation":
         built = collocation.Collocation(n_nodes=n_nodes, tma_constraint=tma, capacity=capacity)
     else:
@@ -134,9 +137,9 @@ def slot_solver_of(key: str, on_build: Callable[[float], None] | None = None):
     if parse_structure_key(_split_capacity(key)[0])[3] != ("adaptive",):
         return None
 
-    def slot_solver(n_slots: int) -> Transcription:
+    def slot_solver(n_slots: int, retry: bool = False) -> Transcription:
         t_build = time.perf_counter()
-        b, reused = get_solver(_slots_key(key, n_slots))
+        b, reused = get_solver(_slots_key(key, n_slots, retry))
         if not reused and on_build is not None:
             on_build(time.perf_counter() - t_build)
         return b
@@ -176,7 +179,7 @@ def solve_guesses(built: Transcription, rt, x_warm=None, multistart: int = 1, pr
         if slot_solver is not None and out["success"]:  # limit_checks "adaptive" (liftsim.refine)
             sizes = refine.CAPACITY_SLOT_SIZES if rt.strength_held else refine.SLOT_SIZES
             out["x"], out["refinement"], out["success"] = refine.hold_everywhere(run, built, slot_solver, sol_i, rt,
-                                                                                 progress, sizes)
+                                                                                 progress, sizes, max_iter is None)
             rounds = out["refinement"]["rounds"]
             out["f"] = out["refinement"]["objective"]
             total_solve += sum(r["solve_time_s"] for r in rounds)

@@ -51,6 +51,13 @@ NODE_ONLY_OPTIONS = {"ipopt.max_iter": 300}
 SLOT_WARM_START_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-4,
                            "ipopt.warm_start_bound_push": 1e-4, "ipopt.warm_start_mult_bound_push": 1e-4,
                            "ipopt.warm_start_slack_bound_push": 1e-4, "ipopt.mumps_pivot_order": 5}
+# a round that has not converged in refine.ROUND_MAX_ITER iterations is solved again from the same
+# start with a larger barrier and pushes: far from the previous solution (a box that must go round
+# a corner it went through) μ₀ = 10⁻⁴ holds the iterates at the old active set; on the one
+# floor-to-bench variant with such a round (16 kg, 70 cm, 1.5 s) 735 iterations became 150 + 165,
+# the same solution
+SLOT_RETRY_OPTIONS = {**SLOT_WARM_START_OPTIONS, "ipopt.mu_init": 1e-2, "ipopt.warm_start_bound_push": 1e-2,
+                      "ipopt.warm_start_mult_bound_push": 1e-2, "ipopt.warm_start_slack_bound_push": 1e-2}
 KNOTS = np.linspace(0.0, 1.0, N_CONTROL)
 _H = KNOTS[1] - KNOTS[0]
 
@@ -269,7 +276,7 @@ class Paper(Transcription):
     n_nodes = N_SEQUENCES
 
     def __init__(self, *, tma_constraint: bool = False, dense_limits: bool = False, n_slots: int = 0,
-                 capacity: bool = False):
+                 capacity: bool = False, retry: bool = False):
         t0 = time.perf_counter()
         self.n_slots = n_slots
         self._s_check = check_times_normalised() if dense_limits else None
@@ -350,11 +357,12 @@ class Paper(Transcription):
         f = sum(local(_cost_function(), q=Q[:, j], qdd=QDD[:, j], tau=TAU[:, j], P=P, s=s_nodes[j])["cost"]
                 for j in range(N_SEQUENCES))
         name = "paper" + ("_tma" if tma_constraint else "") + ("_dense" if dense_limits else "") \
-            + (f"_slots{n_slots}" if n_slots else "") + ("_capacity" if capacity else "")
+            + (f"_slots{n_slots}" if n_slots else "") + ("_retry" if retry else "") + ("_capacity" if capacity else "")
         self.x_blocks = {"control_points": slice(0, 5 * N_CONTROL), "tau": slice(5 * N_CONTROL, x.shape[0])}
         # re-solves from a converged solution and its multipliers (liftsim.refine)
         self._compile(name, x, P, f, g, extra_p=S if n_slots else None,
-                      options=SLOT_WARM_START_OPTIONS if n_slots else None if dense_limits or capacity
+                      options=(SLOT_RETRY_OPTIONS if retry else SLOT_WARM_START_OPTIONS) if n_slots
+                      else None if dense_limits or capacity
                       else NODE_ONLY_OPTIONS, t0=t0, local=local)
 
     def variable_bounds(self, rt):

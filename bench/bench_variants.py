@@ -100,7 +100,7 @@ def run_one(task: dict) -> dict:
             "solve_time_s": s["solve_time_s"] + s.get("paper_solve_time_s", 0.0),
             "cpu_s": time.process_time() - c0, "wall_s": time.perf_counter() - t0, "reason": s.get("reason", ""),
             "via": via, "level": r["analysis"]["overall"]["level"], "where": where_iterations(s),
-            "n_rounds": len((s.get("refinement") or {}).get("rounds", [])),
+            "n_rounds": len((s.get("refinement") or {}).get("rounds", [])), "objective": s["objective"],
             "q": {j: np.asarray(v) for j, v in r["trajectory"]["joint_angles_deg"].items()}}
 
 

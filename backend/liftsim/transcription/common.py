@@ -45,6 +45,7 @@ class ProgressCallback(ca.Callback):
         self.lbg = np.zeros(ng)
         self.ubg = np.zeros(ng)
         self.iteration = 0
+        self.max_iter: int | None = None  # per solve: stop Ipopt after this many iterations
         self.construct(name, {})
 
     def get_n_in(self):
@@ -77,7 +78,7 @@ class ProgressCallback(ca.Callback):
                            "objective": float(arg[ca.nlpsol_out().index("f")]),
                            "inf_pr": float(viol.max()) if viol.size else 0.0})
         self.iteration += 1
-        return [0]
+        return [1 if self.max_iter is not None and self.iteration > self.max_iter else 0]
 
 
 # A bound of a constraint block: a number or array, or a function of (resolved task, context)
@@ -223,9 +224,12 @@ def _ik_solver():
     return _IK["solver"], _IK["ng"]
 
 
-def ik_posture(P: np.ndarray, which: str, rom: tuple[np.ndarray, np.ndarray], nominal_deg=None) -> np.ndarray:
+def ik_posture(P: np.ndarray, which: str, rom: tuple[np.ndarray, np.ndarray], nominal_deg=None,
+               restarts: bool = False) -> np.ndarray:
     """Joint angles (rad) within `rom` (lo, hi) putting the wrist on the `which` target, nearest
-    the nominal posture."""
+    the nominal posture. `restarts`: where Ipopt does not converge from the nominal posture
+    (it can stall against a surface's rows from there), the same problem from each fallback
+    nominal posture in turn, the first that converges."""
     solver, ng = _ik_solver()
     Pw = np.array(P, dtype=float)
     Pw[con.PARAM_INDEX["start"]] = P[con.PARAM_INDEX[which]]
@@ -236,7 +240,14 @@ def ik_posture(P: np.ndarray, which: str, rom: tuple[np.ndarray, np.ndarray], no
     lbg = np.r_[np.zeros(2), con.clearance_lower_bounds(2)[: con.N_CLEARANCES]]  # a resting box: contact
     ubg = np.r_[np.zeros(2), np.full(ng - 2, np.inf)]
     sol = solver(x0=np.clip(qn, lo, hi), p=np.r_[Pw, qn], lbx=lo, ubx=hi, lbg=lbg, ubg=ubg)
-    return np.asarray(sol["x"]).ravel()
+    _IK["success"] = bool(solver.stats()["success"])
+    first = np.asarray(sol["x"]).ravel()
+    for x0 in [np.radians(q) for pair in NOMINAL_PAIRS_DEG[1:] for q in pair] if restarts else ():
+        if _IK["success"]:
+            break
+        sol = solver(x0=np.clip(x0, lo, hi), p=np.r_[Pw, qn], lbx=lo, ubx=hi, lbg=lbg, ubg=ubg)
+        _IK["success"] = bool(solver.stats()["success"])
+    return np.asarray(sol["x"]).ravel() if _IK["success"] else first
 
 
 def ik_at(P: np.ndarray, wrist_xy, rom, nominal_deg) -> np.ndarray | None:
@@ -244,7 +255,7 @@ def ik_at(P: np.ndarray, wrist_xy, rom, nominal_deg) -> np.ndarray | None:
     Pw = np.array(P, dtype=float)
     Pw[con.PARAM_INDEX["start"]] = wrist_xy
     q = ik_posture(Pw, "start", rom, nominal_deg)
-    return q if _IK["solver"].stats()["success"] else None
+    return q if _IK["success"] else None
 
 
 VIA_MARGIN_M = 0.03  # how far the guessed box path clears a surface's edge and top
@@ -281,9 +292,22 @@ def via_postures(rt, qs: np.ndarray, qe: np.ndarray, s_knots: np.ndarray) -> np.
     return out
 
 
-def ik_pairs_lazy(rt):
+def ik_pairs_lazy(rt, converged_first: bool = False):
     """(q_start, q_end) for each nominal pair in NOMINAL_PAIRS_DEG, lazily (fallback postures
     computed only when asked for); the IK keeps observed postures' joints at their given angles
-    (their bounds, rt.end_bounds)."""
+    (their bounds, rt.end_bounds). `converged_first`: a pair whose start or end IK did not
+    converge (a posture Ipopt stopped at, not one on the target) comes after the pairs whose
+    IK did, in their order, its IK restarted from the other nominal postures (`ik_posture`
+    restarts); the order depends on the task alone."""
+    later = []
     for a, b in NOMINAL_PAIRS_DEG:
-        yield ik_posture(rt.P, "start", rt.end_bounds("start"), a), ik_posture(rt.P, "end", rt.end_bounds("end"), b)
+        qs = ik_posture(rt.P, "start", rt.end_bounds("start"), a)
+        ok = _IK["success"]
+        qe = ik_posture(rt.P, "end", rt.end_bounds("end"), b)
+        if converged_first and not (ok and _IK["success"]):
+            later.append((a, b))
+            continue
+        yield qs, qe
+    for a, b in later:
+        yield (ik_posture(rt.P, "start", rt.end_bounds("start"), a, restarts=True),
+               ik_posture(rt.P, "end", rt.end_bounds("end"), b, restarts=True))

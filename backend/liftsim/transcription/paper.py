@@ -39,9 +39,25 @@ SLOT_MARGINS = (2e-3, np.radians(0.05), 5e-4, 5e-4)
 # the check-slot solvers re-solve from a converged solution and its multipliers: barrier and
 # pushes chosen on 20 random-suite lifts and the two posture-check lifts, checked on 20 others
 # (docs/engine.md, "Speed"; mu_init 1e-5 and pushes 1e-6 before)
+# the node-only NLP (limit_checks "adaptive" first solves and "nodes") from an IK guess: on the 27
+# floor-to-bench variants (bench/bench_variants.py) every converged solve took at most 104
+# iterations and on the 50 random-suite lifts 41; a guess still going at 300 is given up for the
+# next one rather than run to Ipopt's 1000
+NODE_ONLY_OPTIONS = {"ipopt.max_iter": 300}
+# METIS ordering in MUMPS for the slot solvers: each slot row couples all 25 control points,
+# and on their KKT systems METIS factorises in about 30 % less CPU than MUMPS's automatic choice
+# with the same iterations (bench/bench_orderings.py); the node-only solver keeps the
+# automatic choice, with which it takes fewer iterations
 SLOT_WARM_START_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-4,
                            "ipopt.warm_start_bound_push": 1e-4, "ipopt.warm_start_mult_bound_push": 1e-4,
-                           "ipopt.warm_start_slack_bound_push": 1e-4}
+                           "ipopt.warm_start_slack_bound_push": 1e-4, "ipopt.mumps_pivot_order": 5}
+# a round that has not converged in refine.ROUND_MAX_ITER iterations is solved again from the same
+# start with a larger barrier and pushes: far from the previous solution (a box that must go round
+# a corner it went through) μ₀ = 10⁻⁴ holds the iterates at the old active set; on the one
+# floor-to-bench variant with such a round (16 kg, 70 cm, 1.5 s) 735 iterations became 150 + 165,
+# the same solution
+SLOT_RETRY_OPTIONS = {**SLOT_WARM_START_OPTIONS, "ipopt.mu_init": 1e-2, "ipopt.warm_start_bound_push": 1e-2,
+                      "ipopt.warm_start_mult_bound_push": 1e-2, "ipopt.warm_start_slack_bound_push": 1e-2}
 KNOTS = np.linspace(0.0, 1.0, N_CONTROL)
 _H = KNOTS[1] - KNOTS[0]
 
@@ -260,7 +276,7 @@ class Paper(Transcription):
     n_nodes = N_SEQUENCES
 
     def __init__(self, *, tma_constraint: bool = False, dense_limits: bool = False, n_slots: int = 0,
-                 capacity: bool = False):
+                 capacity: bool = False, retry: bool = False):
         t0 = time.perf_counter()
         self.n_slots = n_slots
         self._s_check = check_times_normalised() if dense_limits else None
@@ -341,11 +357,13 @@ class Paper(Transcription):
         f = sum(local(_cost_function(), q=Q[:, j], qdd=QDD[:, j], tau=TAU[:, j], P=P, s=s_nodes[j])["cost"]
                 for j in range(N_SEQUENCES))
         name = "paper" + ("_tma" if tma_constraint else "") + ("_dense" if dense_limits else "") \
-            + (f"_slots{n_slots}" if n_slots else "") + ("_capacity" if capacity else "")
+            + (f"_slots{n_slots}" if n_slots else "") + ("_retry" if retry else "") + ("_capacity" if capacity else "")
         self.x_blocks = {"control_points": slice(0, 5 * N_CONTROL), "tau": slice(5 * N_CONTROL, x.shape[0])}
         # re-solves from a converged solution and its multipliers (liftsim.refine)
         self._compile(name, x, P, f, g, extra_p=S if n_slots else None,
-                      options=SLOT_WARM_START_OPTIONS if n_slots else None, t0=t0, local=local)
+                      options=(SLOT_RETRY_OPTIONS if retry else SLOT_WARM_START_OPTIONS) if n_slots
+                      else None if dense_limits or capacity
+                      else NODE_ONLY_OPTIONS, t0=t0, local=local)
 
     def variable_bounds(self, rt):
         lo_t, hi_t = cap.net_torque_bounds(rt)
@@ -373,7 +391,7 @@ class Paper(Transcription):
         """IK start/end postures, the interior knots by IK of via points around the surfaces
         (transcription.common.via_postures; linear interpolation where no surface is in the
         way), torques from inverse dynamics of that motion; later guesses only if needed."""
-        for qs, qe in ik_pairs_lazy(rt):
+        for qs, qe in ik_pairs_lazy(rt, converged_first=True):
             Cn = via_postures(rt, qs, qe, KNOTS)
             x0 = np.r_[Cn.ravel(order="F"), np.zeros(5 * N_SEQUENCES)]
             qn, qdn, qddn = self.dense(x0, rt.P, self.node_times(x0, rt.P))

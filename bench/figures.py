@@ -63,6 +63,13 @@ def tee(out: str | Path, title: str, about: str, markdown: bool = False):
 
 def run(main, name: str, title: str, about: str):
     """`if __name__ == "__main__": figures.run(main, "engine", ...)`: main() with what it prints
-    also written to docs/figures/<name>.md (not when it fails); returns main's return value."""
-    with tee(FIGURES / f"{name}.md", title, about):
+    also written to docs/figures/<name>.md (not when it fails); returns main's return value.
+    `--figures-out FILE` on the command line (taken out before main() reads it) writes there
+    instead: a test that runs a bench leaves docs/figures/ alone."""
+    out = FIGURES / f"{name}.md"
+    if "--figures-out" in sys.argv:
+        k = sys.argv.index("--figures-out")
+        out = Path(sys.argv[k + 1])
+        del sys.argv[k:k + 2]
+    with tee(out, title, about):
         return main()

@@ -26,12 +26,13 @@ def test_loopback_guard() -> None:
 
 
 @pytest.mark.slow
-def test_bench_runs_and_reports_both_routes() -> None:
+def test_bench_runs_and_reports_both_routes(tmp_path) -> None:
     out = subprocess.run([sys.executable, str(ROOT / "bench" / "bench_load.py"), "--clients", "3",
-                          "--duration-s", "3", "--workers", "1"], capture_output=True, text=True, timeout=300, cwd=ROOT)
+                          "--duration-s", "3", "--workers", "1", "--figures-out", str(tmp_path / "load.md")], capture_output=True, text=True, timeout=300, cwd=ROOT)
     assert out.returncode == 0, out.stderr[-3000:]
     for route in ("POST /jobs", "GET /jobs/{id}"):
         row = re.search(rf"^{re.escape(route)}\s+(\d+)\s+[\d.]+\s+[\d.]+\s+[\d.]+\s+[\d.]+\s+(\d+)$", out.stdout, re.M)
         assert row, out.stdout
         assert int(row.group(1)) > 0 and int(row.group(2)) == 0, row.group(0)
     assert "errors 0" in out.stdout
+    assert (tmp_path / "load.md").read_text().startswith("# ")  # its figures went there, not into docs/figures

@@ -15,9 +15,9 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.mark.slow
-def test_a_burst_of_one_user_gives_no_5xx_and_leaves_health_and_others_answering() -> None:
+def test_a_burst_of_one_user_gives_no_5xx_and_leaves_health_and_others_answering(tmp_path) -> None:
     out = subprocess.run([sys.executable, str(ROOT / "bench" / "bench_burst.py"), "--data", "60",
-                          "--feasibility", "40", "--samples", "3200"],
+                          "--feasibility", "40", "--samples", "3200", "--figures-out", str(tmp_path / "burst.md")],
                          capture_output=True, text=True, timeout=600, cwd=ROOT)
     print(out.stdout)
     assert out.returncode == 0, out.stderr[-3000:]
@@ -28,3 +28,4 @@ def test_a_burst_of_one_user_gives_no_5xx_and_leaves_health_and_others_answering
     assert burst.get("data 200", 0) + burst.get("feasibility 200", 0) >= 1  # the per-user limit lets some through
     assert set(result["health_codes"]) == {"200"} and result["health_codes"]["200"] > 0, result
     assert set(result["other_codes"]) == {"200"} and result["other_codes"]["200"] > 0, result
+    assert (tmp_path / "burst.md").read_text().startswith("# ")  # its figures went there, not into docs/figures

@@ -5,6 +5,8 @@ on the floor-to-bench lift (tests/solve/test_capable_lifts.py) and legs that lea
 
     .venv/bin/python bench/strength_objective_trials.py [--out docs/figures/strength_objective_trials.md] VARIANT ...
 
+(--out: the file's header written if it does not exist, then each variant's block appended.)
+
 A variant is "baseline" or parts joined by "+":
   "snet:w"   the effort term's ankle, knee and hip shares (τ_i / s_i)² (s_i the constant torque
              scale) replaced by w · (τ_i / S_i(q, q̇))², τ the net torque, S_i the subject's
@@ -218,7 +220,21 @@ def run(variant: str) -> None:
           flush=True)
 
 
-def main(variants: list[str], jobs: int = 2) -> None:
+ABOUT = ("Per variant (bench/strength_objective_trials.py's docstring says what each changes): the two lifts of "
+         "tests/solve/test_human_posture.py (Ipopt iterations, the structure that solved it, CPU time of the "
+         "process and wall time, the fraction of each extension done by 30 % of the lift, the posture criteria "
+         "as bench/legs_lead_trials.py prints them), Millard's three stoops fully predictive (held out), then the "
+         "floor-to-bench lift at 2 to 24 kg with percent capable (iterations \"a + b\": the paper transcription's "
+         "a, failing, then the collocation fallback's b). Variants run in their own processes, up to three side by "
+         "side, in several runs on the shared 2-core machine: each block ends with the load average when it "
+         "finished; times are indicative, iterations are not.")
+
+
+def main(variants: list[str], out: Path | None = None, jobs: int = int(os.environ.get("TRIAL_JOBS", "3"))) -> None:
+    if out is not None and not out.exists():
+        from figures import write
+
+        write(out, "Objectives that see the subject's strength: trials", ABOUT, [])
     procs = []
     for v in variants:
         procs.append((v, subprocess.Popen([sys.executable, __file__, "--one", v], stdout=subprocess.PIPE,
@@ -226,8 +242,13 @@ def main(variants: list[str], jobs: int = 2) -> None:
         while sum(p.poll() is None for _, p in procs) >= jobs:
             time.sleep(1)
     for v, p in procs:
-        out, _ = p.communicate()
-        print("".join(ln + "\n" for ln in out.splitlines() if not ln.startswith("Warn")), end="", flush=True)
+        text, _ = p.communicate()
+        load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+        lines = "".join(ln + "\n" for ln in text.splitlines() if not ln.startswith("Warn")) + f"  (load average {load})\n"
+        print(lines, end="", flush=True)
+        if out is not None:
+            with out.open("a") as fh:
+                fh.write("```text\n" + lines + "```\n\n")
 
 
 if __name__ == "__main__":
@@ -235,17 +256,7 @@ if __name__ == "__main__":
         run(sys.argv[2])
     else:
         args = sys.argv[1:]
-        if args[:1] == ["--out"]:
-            from figures import tee
-
-            out, args = args[1], args[2:]
-            with tee(out, "Objectives that see the subject's strength: trials",
-                     "Per variant (bench/strength_objective_trials.py's docstring says what each changes): the two "
-                     "lifts of tests/solve/test_human_posture.py (Ipopt iterations and CPU time, the fraction of each "
-                     "extension done by 30 % of the lift, the posture criteria), Millard's three stoops fully "
-                     "predictive, then the floor-to-bench lift at 2 to 24 kg with percent capable. Each variant in "
-                     "its own process, two side by side; CPU and wall times on the shared 2-core machine are "
-                     "indicative, iterations are not."):
-                main(args)
-        else:
-            main(args)
+        out = None
+        if args[:1] == ["--out"]:  # append each variant's block to a docs/figures file (its header written once)
+            out, args = Path(args[1]), args[2:]
+        main(args, out)

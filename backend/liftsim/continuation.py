@@ -20,9 +20,8 @@ from liftsim.problem.task import DURATION_MAX_S
 SLOWER = 1.5
 LIGHTER = 0.5
 # iterations of any one solve of a warm start from a neighbour: one that needs more is not near its
-# neighbour and is given up for the next neighbour (on the floor-to-bench variants,
-# bench/bench_variants.py, the warm starts that gave a motion took at most 147 in all, their rounds
-# included; those that did not ran their rounds to Ipopt's 1000)
+# neighbour and is given up for the next neighbour (the warm starts that gave a motion on the
+# floor-to-bench variants took far fewer, their rounds included: bench/bench_variants.py, CHANGELOG.md)
 WARM_MAX_ITER = 300
 
 

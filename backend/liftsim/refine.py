@@ -51,8 +51,8 @@ _COLLISION_SCORE_M = 0.01  # 1 cm of penetration ranks with 1 % of a torque scal
 NEAR = (0.02, np.radians(1.0), 0.003, 0.002)
 EXCHANGE = True
 # a round still going after this many iterations is stopped and solved again from the same start
-# by the retry solver (transcription/paper.py, SLOT_RETRY_OPTIONS); on the 27 floor-to-bench
-# variants (bench/bench_variants.py) every other round converged within 124
+# by the retry solver (transcription/paper.py, SLOT_RETRY_OPTIONS); the rounds of the floor-to-bench
+# variants that converge do so well within it (bench/bench_variants.py, CHANGELOG.md)
 ROUND_MAX_ITER = 150
 
 

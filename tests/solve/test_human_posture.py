@@ -5,7 +5,7 @@
    hands 15 cm above the floor and 35 cm out, to 100 cm high and 65 cm out, in 1.5 s, by a
    1.60 m, 55 kg worker.
 
-Points (docs/engine.md, "What a human lift looks like"): no straight-legged stoop pinned at the
+Points (docs/engine.md, "The seed lift's prediction", the floor-to-bench lift): no straight-legged stoop pinned at the
 hip limit at lift-off; at placement the knee ≤ 30° and the hip ≤ 70°; on the way up the knee
 never bends again by more than 10°; by half time the knee has made at least half of its
 extension; neither the box nor a body segment passes below a surface's top beyond its edge

@@ -30,7 +30,7 @@ and the calibrated preset (liftsim.calibrate) share one compiled solver; only
 `tma_constraint` (effort + heel ≤ TMA ≤ toe, the prior approach the seed argues against) adds
 constraints and so has its own structure.
 
-Non-uniqueness (docs/engine.md, "Objectives and non-uniqueness"): the ankle term alone has many near-zero minimisers
+Non-uniqueness (docs/engine.md, "Non-uniqueness of the seed objective"): the ankle term alone has many near-zero minimisers
 (different motions, objective values within a few per cent), and the arm joints barely enter
 any torque objective. So every objective carries a small, reported secondary term: for
 `ankle_torque` a 0.1-weighted effort term, and for all a 1e-4-weighted acceleration term.

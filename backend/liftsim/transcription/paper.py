@@ -39,13 +39,13 @@ SLOT_MARGINS = (2e-3, np.radians(0.05), 5e-4, 5e-4)
 # the check-slot solvers re-solve from a converged solution and its multipliers: barrier and
 # pushes chosen on 20 random-suite lifts and the two posture-check lifts, checked on 20 others
 # (docs/engine.md, "Speed"; mu_init 1e-5 and pushes 1e-6 before)
-# the node-only NLP (limit_checks "adaptive" first solves and "nodes") from an IK guess: on the 27
-# floor-to-bench variants (bench/bench_variants.py) every converged solve took at most 104
-# iterations and on the 50 random-suite lifts 41; a guess still going at 300 is given up for the
-# next one rather than run to Ipopt's 1000
+# the node-only NLP (limit_checks "adaptive" first solves and "nodes") from an IK guess: its
+# converged solves on the floor-to-bench variants and the random-suite lifts take far fewer
+# (bench/bench_variants.py, CHANGELOG.md); a guess still going at this budget is given up for the
+# next one rather than run to Ipopt's default
 NODE_ONLY_OPTIONS = {"ipopt.max_iter": 300}
 # METIS ordering in MUMPS for the slot solvers: each slot row couples all 25 control points,
-# and on their KKT systems METIS factorises in about 30 % less CPU than MUMPS's automatic choice
+# and on their KKT systems METIS factorises in less CPU than MUMPS's automatic choice
 # with the same iterations (bench/bench_orderings.py); the node-only solver keeps the
 # automatic choice, with which it takes fewer iterations
 SLOT_WARM_START_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-4,
@@ -53,9 +53,9 @@ SLOT_WARM_START_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.mu_init"
                            "ipopt.warm_start_slack_bound_push": 1e-4, "ipopt.mumps_pivot_order": 5}
 # a round that has not converged in refine.ROUND_MAX_ITER iterations is solved again from the same
 # start with a larger barrier and pushes: far from the previous solution (a box that must go round
-# a corner it went through) μ₀ = 10⁻⁴ holds the iterates at the old active set; on the one
-# floor-to-bench variant with such a round (16 kg, 70 cm, 1.5 s) 735 iterations became 150 + 165,
-# the same solution
+# a corner it went through) μ₀ = 10⁻⁴ holds the iterates at the old active set; on the
+# floor-to-bench variant with such a round the retry reaches the same solution in far fewer
+# iterations (CHANGELOG.md)
 SLOT_RETRY_OPTIONS = {**SLOT_WARM_START_OPTIONS, "ipopt.mu_init": 1e-2, "ipopt.warm_start_bound_push": 1e-2,
                       "ipopt.warm_start_mult_bound_push": 1e-2, "ipopt.warm_start_slack_bound_push": 1e-2}
 KNOTS = np.linspace(0.0, 1.0, N_CONTROL)

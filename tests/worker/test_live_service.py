@@ -23,6 +23,22 @@ def audit(db_url: str) -> dict[str, tuple[str, int, int]]:
         return {j.id: (j.status, j.attempts, n_results.get(j.id, 0)) for j in s.scalars(select(Job))}
 
 
+def test_a_quick_solve_still_streams_its_last_progress(db_url, seed_task):
+    """The throttle on progress writes holds back every step of a solve quicker than it (here, all
+    of them): the last one is written when the solve ends, so the stream gives a progress event
+    before the terminal status and the finished job carries its last iteration."""
+    with live_service(db_url, n_workers=1, env={"LIFTSIM_PROGRESS_MIN_INTERVAL_S": "600"}) as svc, svc.client() as c:
+        job_id = c.post("/api/v1/jobs", json=seed_task).json()["id"]
+        events = read_sse(c, f"/api/v1/jobs/{job_id}/events")
+        kinds = [e for e, _ in events]
+        assert kinds[-1] == "status" and events[-1][1]["status"] == "succeeded", events[-1]
+        assert "progress" in kinds and kinds.index("progress") < len(kinds) - 1, kinds
+        job = c.get(f"/api/v1/jobs/{job_id}").json()
+        result = c.get(f"/api/v1/jobs/{job_id}/result").json()
+        assert isinstance(job["progress"]["iteration"], int) and job["progress"]["iteration"] >= 0, job["progress"]
+        assert job["progress"]["iteration"] <= result["solver"]["iterations"]  # one of the solve's own steps
+
+
 def test_seed_task_end_to_end(db_url, seed_task):
     with live_service(db_url, n_workers=1) as svc, svc.client() as c:
         r = c.post("/api/v1/jobs", json=seed_task)

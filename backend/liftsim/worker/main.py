@@ -164,10 +164,12 @@ class Worker:
                     pending = msg.payload
                 elif isinstance(msg, Failed):
                     self.child.warm_structure = claim.structure_key
+                    self._flush_progress(job, token, pending)
                     return self._finish_fail(job, token, msg.reason, retry=msg.retry, result_json=msg.result_json)
                 elif isinstance(msg, Solved):
                     result_json = msg.result_json
                     self.child.warm_structure = claim.structure_key
+                    last_progress_write, pending = time.monotonic(), self._flush_progress(job, token, pending)
                     if not msg.scene_follows:
                         return self._finish_ok(job, token, result_json, None)
                     scene_deadline = time.monotonic() + SCENE_TIMEOUT_S
@@ -188,6 +190,14 @@ class Worker:
                     last_hb = now
                     if due_progress:
                         last_progress_write, pending = now, None
+
+    def _flush_progress(self, job: str, token: int, pending: dict | None) -> None:
+        """The solve's last progress, held back by the throttle (`progress_min_interval_s`), written
+        when the solve ends: a job that ran carries its last iteration, and its event stream gives
+        at least one `progress` event before the terminal status, however quick the solve."""
+        if pending is not None:
+            self._db_quiet(queue.heartbeat, job, token, self.settings.lease_seconds, pending)
+        return None
 
     def _db_quiet(self, op, *args, persist: bool = False):
         """A queue op whose failure (DB outage) must not kill the worker: None when it failed.

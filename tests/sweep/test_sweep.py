@@ -120,6 +120,10 @@ def test_run_local_real_solver_builds_once():
     by = {(r["point"]["box.mass"], r["point"]["end.y"]): r for r in out["rows"]}
     for y in (1.0, 1.2, 1.4):
         assert by[(5, y)]["LI"] < by[(10, y)]["LI"] < by[(15, y)]["LI"]
+        # percent capable is a column of the table, and falls as the box gets heavier on this lift
+        for g in ("women", "men"):
+            assert by[(5, y)][f"capable_{g}_percent"] > by[(10, y)][f"capable_{g}_percent"] > by[(15, y)][f"capable_{g}_percent"]
+    assert all(0 <= r["capable_women_percent"] <= r["capable_men_percent"] <= 100 for r in out["rows"])
     # warm start: every point after the first starts from its serpentine neighbour's x_opt
     assert out["warm_start"] == "initial_guess" and out["n_warm_offered"] == 8 and out["n_warm_started"] == 8
     assert by[(5, 1.0)]["warm_start"] == "ik" and sum(r["warm_start"] == "warm:x_opt" for r in out["rows"]) == 8

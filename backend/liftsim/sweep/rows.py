@@ -8,7 +8,8 @@ from liftsim.db.status import JobStatus
 from liftsim.sweep.spec import SweepPoint
 
 ROW_SUMMARY_KEYS = ("LI", "peak_compression_N", "peak_compression_pickup_N", "peak_compression_placement_N",
-                    "min_cop_margin_m", "min_margin_m", "peak_torque_ratio")  # of analysis.summary
+                    "min_cop_margin_m", "min_margin_m", "peak_torque_ratio", "capable_women_percent",
+                    "capable_men_percent")  # of analysis.summary
 ROW_COLUMNS = (*ROW_SUMMARY_KEYS, "success", "objective")  # a row's numbers, headline first (GET /sweeps/{id} `columns`)
 
 

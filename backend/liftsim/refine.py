@@ -170,6 +170,12 @@ def _warm(sol, built) -> dict:
     return {"lam_x0": np.asarray(sol["lam_x"]).ravel(), "lam_g0": lam_g}
 
 
+def rounds_done(rounds: list[dict]) -> int:
+    """How many limit-check rounds a report's `rounds` ran: a round stopped at ROUND_MAX_ITER and
+    solved again (its first entry marked `retried`) is one round, not two."""
+    return sum(not r.get("retried") for r in rounds)
+
+
 def hold_everywhere(run, built, slot_solver, sol, rt, progress=None, sizes=SLOT_SIZES, retry: bool = True):
     """Constraint generation from a solution `sol` of the node-only NLP `built` (same design
     vector and spline as the slot solvers). `slot_solver(n)` gives a compiled slot solver with at
@@ -182,7 +188,7 @@ def hold_everywhere(run, built, slot_solver, sol, rt, progress=None, sizes=SLOT_
     viol = sample_violations(built, x, rt)
     times: list[float] = []
     rounds = []
-    while viol["score"].max() > 0 and sum(not r.get("retried") for r in rounds) < MAX_ROUNDS:
+    while viol["score"].max() > 0 and rounds_done(rounds) < MAX_ROUNDS:
         added = new_check_times(viol, times, sizes[-1] - len(times))
         if not added and EXCHANGE:  # the slots are full: free the slack ones, then try again
             kept = still_near(viol, times)

@@ -402,7 +402,7 @@ def solve_with_band(task, band_deg: float | None, progress: Callable[[dict], Non
     elif refinement is not None and best["status"] == "Limits_Not_Held_Between_Sequences":
         reason = ("no motion found: limits cannot be held between the time sequences: "
                   + (refine.describe(refinement["worst_remaining"], rt.body) or "a re-solve failed")
-                  + f" (after {len(refinement['rounds'])} constraint-generation rounds)" + free_words)
+                  + f" (after {refine.rounds_done(refinement['rounds'])} constraint-generation rounds)" + free_words)
     else:
         reason = (f"no motion found: solver failed: {solver_info['status']} after {solver_info['iterations']} "
                   f"iterations{worst_violations(result)}{strength_shortfall(result)}" + free_words)

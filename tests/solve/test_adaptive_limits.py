@@ -115,3 +115,24 @@ def test_a_lift_that_fills_every_slot_holds_its_limits_by_exchanging_them():
     assert any(not a <= b for a, b in zip(times, times[1:])), "no check time was freed"
     assert check_dense_limits(r) == []
     assert check_result_constraints(r) == []
+
+
+@pytest.mark.slow
+def test_a_round_solved_again_counts_once():
+    """A limit-check round stopped at refine.ROUND_MAX_ITER and solved again by the retry solver
+    leaves two entries in the refinement report, the first marked `retried`; the count of rounds
+    (the rounds' budget, the failure message) counts it once. The floor-to-bench lift with 16 kg
+    placed 70 cm out in 1.5 s has such a round (bench/bench_variants.py)."""
+    from liftsim import refine
+
+    from test_human_posture import FLOOR_TO_BENCH
+
+    task = copy.deepcopy(FLOOR_TO_BENCH)
+    task["box"]["mass"], task["end"]["x"] = 16.0, 0.70
+    rounds = solve_task(task)["solver"]["refinement"]["rounds"]
+    retried = [k for k, r in enumerate(rounds) if r.get("retried")]
+    assert retried, [r["iterations"] for r in rounds]
+    for k in retried:  # the retried attempt ran to the budget and the next entry is its solve again
+        assert rounds[k]["iterations"] == refine.ROUND_MAX_ITER and not rounds[k + 1].get("retried")
+        assert rounds[k]["check_times_s"] == rounds[k + 1]["check_times_s"]
+    assert refine.rounds_done(rounds) == len(rounds) - len(retried)

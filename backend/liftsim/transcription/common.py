@@ -302,12 +302,13 @@ def ik_pairs_lazy(rt, converged_first: bool = False):
     later = []
     for a, b in NOMINAL_PAIRS_DEG:
         qs = ik_posture(rt.P, "start", rt.end_bounds("start"), a)
-        ok = _IK["success"]
+        ok_s = _IK["success"]
         qe = ik_posture(rt.P, "end", rt.end_bounds("end"), b)
-        if converged_first and not (ok and _IK["success"]):
-            later.append((a, b))
+        ok_e = _IK["success"]
+        if converged_first and not (ok_s and ok_e):
+            later.append((a, b, qs if ok_s else None, qe if ok_e else None))
             continue
         yield qs, qe
-    for a, b in later:
-        yield (ik_posture(rt.P, "start", rt.end_bounds("start"), a, restarts=True),
-               ik_posture(rt.P, "end", rt.end_bounds("end"), b, restarts=True))
+    for a, b, qs, qe in later:  # only the end whose IK did not converge is solved again, with restarts
+        yield (qs if qs is not None else ik_posture(rt.P, "start", rt.end_bounds("start"), a, restarts=True),
+               qe if qe is not None else ik_posture(rt.P, "end", rt.end_bounds("end"), b, restarts=True))

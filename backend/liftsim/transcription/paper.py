@@ -359,11 +359,11 @@ class Paper(Transcription):
         name = "paper" + ("_tma" if tma_constraint else "") + ("_dense" if dense_limits else "") \
             + (f"_slots{n_slots}" if n_slots else "") + ("_retry" if retry else "") + ("_capacity" if capacity else "")
         self.x_blocks = {"control_points": slice(0, 5 * N_CONTROL), "tau": slice(5 * N_CONTROL, x.shape[0])}
-        # re-solves from a converged solution and its multipliers (liftsim.refine)
-        self._compile(name, x, P, f, g, extra_p=S if n_slots else None,
-                      options=(SLOT_RETRY_OPTIONS if retry else SLOT_WARM_START_OPTIONS) if n_slots
-                      else None if dense_limits or capacity
-                      else NODE_ONLY_OPTIONS, t0=t0, local=local)
+        if n_slots:  # re-solves from a converged solution and its multipliers (liftsim.refine)
+            options = SLOT_RETRY_OPTIONS if retry else SLOT_WARM_START_OPTIONS
+        else:  # the node-only solve from an IK guess has its budget; "dense" and held solves keep Ipopt's
+            options = None if dense_limits or capacity else NODE_ONLY_OPTIONS
+        self._compile(name, x, P, f, g, extra_p=S if n_slots else None, options=options, t0=t0, local=local)
 
     def variable_bounds(self, rt):
         lo_t, hi_t = cap.net_torque_bounds(rt)

@@ -169,7 +169,8 @@ class Worker:
                 elif isinstance(msg, Solved):
                     result_json = msg.result_json
                     self.child.warm_structure = claim.structure_key
-                    last_progress_write, pending = time.monotonic(), self._flush_progress(job, token, pending)
+                    self._flush_progress(job, token, pending)
+                    last_progress_write, pending = time.monotonic(), None
                     if not msg.scene_follows:
                         return self._finish_ok(job, token, result_json, None)
                     scene_deadline = time.monotonic() + SCENE_TIMEOUT_S
@@ -197,7 +198,6 @@ class Worker:
         at least one `progress` event before the terminal status, however quick the solve."""
         if pending is not None:
             self._db_quiet(queue.heartbeat, job, token, self.settings.lease_seconds, pending)
-        return None
 
     def _db_quiet(self, op, *args, persist: bool = False):
         """A queue op whose failure (DB outage) must not kill the worker: None when it failed.

@@ -173,7 +173,6 @@ def main() -> None:
                 print(rows[-1], flush=True)
         lines += figures.table(["lift, capacity", "lift-off knee, trunk–thigh", "placement knee, trunk–thigh",
                                 "knee re-bend", "knee extension by half time", "needs (× the subject's strength)"], rows)
-    if not args.no_held:
         lines += ["", "## Millard's stoops held out, read and held", "",
                   "Each stoop of Millard, Sreenivasa & Mombaur 2017 solved with nothing observed on the recording's body "
                   "(bench/postures_millard.py, \"predicted\"): the mean segment-angle RMSE against the recording.", ""]

@@ -39,10 +39,14 @@ def test_two_apis_three_workers_sixty_jobs_one_sigkill(pg_database_url: str) -> 
                 ids.append(r.json()["id"])
         assert len(set(ids)) == N_JOBS
 
-        # SIGKILL a worker while it holds a delayed (so certainly unfinished) job
+        # SIGKILL a worker while it holds a delayed (so certainly unfinished) job, once it has logged
+        # its claim (it commits the claim, then logs it: killed in between, the audit below would
+        # miss the first attempt's claim)
         def running_slow():
+            logged = {(job, attempt) for _, job, attempt in claims_in_logs(svc.log_dir)}
             return [j for j in jobs(pg_database_url)
-                    if j["status"] == "running" and j["task"]["name"] == "slow:3" and lease_pid(j["lease_owner"])]
+                    if j["status"] == "running" and j["task"]["name"] == "slow:3" and lease_pid(j["lease_owner"])
+                    and (j["id"], j["attempts"]) in logged]
         victim_job = wait_until(running_slow, timeout_s=60, message="a worker running a delayed job")[0]
         victim_pid = lease_pid(victim_job["lease_owner"])
         index = [w.pid for w in svc.workers].index(victim_pid)

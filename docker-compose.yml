@@ -65,9 +65,6 @@ services:
       <<: *liftsim-env
       # Finish the current solve on SIGTERM (its wall-time limit is 300 s), then exit.
       LIFTSIM_SHUTDOWN_GRACE_S: "330"
-      # CasADi's OpenBLAS would start a second thread that only spends CPU on these small
-      # systems (docs/engine.md, "Speed"): within the one-CPU cap below it would cost the solve.
-      OPENBLAS_NUM_THREADS: "1"
     # One solve uses one core (Ipopt is single-threaded here): cap each worker at one, and it
     # runs niced (LIFTSIM_WORKER_NICE, default 10), so workers on the API's host cannot starve it.
     cpus: 1.0

@@ -5,6 +5,7 @@ docs/settings.md lists them all as the class does."""
 from __future__ import annotations
 
 import ast
+import os
 from pathlib import Path
 
 import pytest
@@ -102,3 +103,36 @@ def test_docs_settings_lists_every_setting_as_the_class_does():
     table = settings_table()
     for name, field in Settings.model_fields.items():
         assert f"| `{env_name(name, field)}` |" in table
+
+
+THREADS_CHILD = """
+import os
+import numpy  # its own OpenBLAS has started its threads: counted before, not by the difference
+before = len(os.listdir("/proc/self/task"))
+from liftsim.problem.task import SEED_TASK
+from liftsim.solve import solve_task
+solve_task(SEED_TASK)  # loads the Ipopt plugin, and CasADi's OpenBLAS with it
+print(os.environ["OPENBLAS_NUM_THREADS"], len(os.listdir("/proc/self/task")) - before)
+"""
+
+
+def _threads_of_a_solve(given: str | None) -> tuple[str, int]:
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    if given is not None:
+        env["OPENBLAS_NUM_THREADS"] = given
+    out = subprocess.run([sys.executable, "-c", THREADS_CHILD], env=env, capture_output=True, text=True, check=True)
+    value, n_threads = out.stdout.split()
+    return value, int(n_threads)
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir() or (os.cpu_count() or 1) < 2,
+                    reason="counts threads in /proc (Linux); OpenBLAS starts no more threads than cores")
+def test_the_engine_runs_the_blas_threads_it_is_given():
+    """CasADi's OpenBLAS starts its threads (the calling one counts as one) when CasADi loads the
+    Ipopt plugin; the engine hands it `blas_threads` first (settings.limit_blas_threads): one by
+    default, OPENBLAS_NUM_THREADS when that is set. A solve adds no thread but those."""
+    default, one, two = (_threads_of_a_solve(g) for g in (None, "1", "2"))
+    assert (default, one, two) == (("1", 0), ("1", 0), ("2", 1))

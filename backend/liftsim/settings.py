@@ -12,6 +12,7 @@ this module imports nothing of LiftSim (any layer may read it).
 
 from __future__ import annotations
 
+import os
 import sys
 from functools import lru_cache
 from pathlib import Path
@@ -36,6 +37,9 @@ class EngineSettings(BaseSettings):
                                description="where the compiled libraries are kept, one per hash of their Functions")
     cc: str = Field("cc", validation_alias=AliasChoices("CC"),
                     description="the C compiler for those libraries (the usual CC variable, without the prefix)")
+    blas_threads: int = Field(1, ge=1, validation_alias=AliasChoices("OPENBLAS_NUM_THREADS"),
+                              description="threads of the OpenBLAS that Ipopt's MUMPS uses (the usual variable, "
+                                          "without the prefix); on these small systems a second one only spends CPU")
 
 
 class Settings(EngineSettings):
@@ -134,6 +138,14 @@ class Settings(EngineSettings):
                 raise ValueError(f"LIFTSIM_API_KEYS entry {entry.split(':')[0]!r} is not of the form name:key")
             pairs.append((name.strip(), key.strip()))
         return pairs
+
+
+def limit_blas_threads() -> None:
+    """Hand `blas_threads` to OpenBLAS, which reads OPENBLAS_NUM_THREADS once, when CasADi first
+    loads its Ipopt plugin (at the first `nlpsol`): the engine calls this before it builds one.
+    OpenBLAS would otherwise start a thread per core that does no useful work on systems of a few
+    hundred rows (bench/bench_blas_threads.py) but takes CPU from the other processes of the host."""
+    os.environ["OPENBLAS_NUM_THREADS"] = str(EngineSettings().blas_threads)
 
 
 @lru_cache

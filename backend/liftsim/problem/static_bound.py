@@ -31,6 +31,9 @@ import numpy as np
 from liftsim.model import dynamics as dyn
 from liftsim.model import kinematics as kin
 from liftsim.model.body import N_BODY_PARAMS
+from liftsim.settings import limit_blas_threads
+
+limit_blas_threads()  # before the first nlpsol loads OpenBLAS (liftsim/settings.py)
 
 BALANCE_MARGIN_M = 0.01  # the held problem's margin (problem/constraints.py BALANCE_MARGIN_M)
 TOL = 1e-4  # a bound is claimed only when it fails by more than this (m of margin, or ratio)

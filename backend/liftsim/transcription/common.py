@@ -10,9 +10,12 @@ import casadi as ca
 import numpy as np
 
 from liftsim.problem import constraints as con
+from liftsim.settings import limit_blas_threads
 
 if TYPE_CHECKING:
     from liftsim.transcription.local import LocalCalls
+
+limit_blas_threads()  # before the first nlpsol loads OpenBLAS (liftsim/settings.py)
 
 IPOPT_OPTIONS: dict[str, Any] = {
     "ipopt.print_level": 0,

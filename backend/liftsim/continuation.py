@@ -7,7 +7,9 @@ easier in one workplace number: slower (the duration × SLOWER, at most the long
 change), so its design vector is a warm start for the task (liftsim.solve warm_guess); when the
 neighbour itself does not converge the next one is tried. The first neighbour whose warm start
 converges gives the task's solution (a local optimum of the same problem; `solver.continuation`
-names the neighbour). docs/workplace.md, "Outcomes".
+names the neighbour). A warm start that converges at the time sequences but cannot hold its
+limits between them ends the continuation: the collocation grid starts from that motion
+(`nearest`, `on_collocation_grid`). docs/workplace.md, "Outcomes".
 """
 
 from __future__ import annotations
@@ -48,6 +50,7 @@ def continue_from_neighbours(run: dict, built, rt, progress: Callable | None, sl
 
     tried = []
     attempts, solve_s, guess_s = list(run["attempts"]), run["solve_time_s"], run["guess_time_s"]
+    own = list(run.get("near", []))  # the task's own solves' final points (not the neighbours')
     out = run
     for label, easier in neighbours(rt.task):
         rt_n = resolve(easier)
@@ -61,16 +64,25 @@ def continue_from_neighbours(run: dict, built, rt, progress: Callable | None, sl
             warm = solve_guesses(built, rt, near["best"]["x"], 1, progress, slot_solver, ik_fallback=False,
                                  max_iter=WARM_MAX_ITER)
             solve_s, guess_s = solve_s + warm["solve_time_s"], guess_s + warm["guess_time_s"]
+            own += warm["near"]
             attempts += [{**a, "initial_guess": f"warm from neighbour ({label})"} for a in warm["attempts"]]
             entry.update(success=warm["best"]["success"], iterations=warm["best"]["iterations"])
+            if not entry["success"] and any(n["at_nodes"] for n in warm["near"]):
+                # converged at the time sequences, its limits broken only between them: the spline
+                # does not hold this motion's limits, and the next neighbour's warm start comes back
+                # to the same point; the collocation grid goes on from it (`nearest`)
+                entry["limits_not_held_between"] = True
+                tried.append(entry)
+                break
             if entry["success"]:
                 best = dict(warm["best"], label=f"continuation: {label}")
                 tried.append(entry)
-                out = {"best": best, "attempts": attempts, "solve_time_s": solve_s, "guess_time_s": guess_s}
+                out = {"best": best, "attempts": attempts, "solve_time_s": solve_s, "guess_time_s": guess_s,
+                       "near": own}
                 return out, {"tried": tried, "from": label}
         tried.append(entry)
-    return {"best": run["best"], "attempts": attempts, "solve_time_s": solve_s, "guess_time_s": guess_s}, \
-        {"tried": tried, "from": None}
+    return {"best": run["best"], "attempts": attempts, "solve_time_s": solve_s, "guess_time_s": guess_s,
+            "near": own}, {"tried": tried, "from": None}
 
 
 COLLOCATION_NODES = (40, 80)  # the grids a paper-transcription task falls back to, coarse first
@@ -79,21 +91,54 @@ COLLOCATION_NODES = (40, 80)  # the grids a paper-transcription task falls back 
 DENSE_CLEARANCE_TOL_M = 0.005
 
 
-def on_collocation_grid(task, solve_task: Callable, progress: Callable | None = None) -> dict | None:
+# the grid's warm start from the paper transcription's nearest motion (`nearest`): a warm start
+# that needs more is not near it, and the grid's own IK guesses follow
+GRID_WARM_MAX_ITER = 150
+
+
+def nearest(run: dict, built, rt) -> Callable | None:
+    """The paper transcription's motion nearest to a solution of the task, as `motion(t)` →
+    (q, q̇, q̈), or None: of the task's own solves (run["near"], liftsim.solve solve_guesses; its
+    continuation's warm starts included), one that converged at the time sequences and broke
+    its limits only between them, the lowest objective first; else the first solve's final point
+    (Ipopt's, where it gave up). Direct collocation holds the limits on its grid, not on the
+    paper's 10 sequences, and from this motion it converges in a few dozen iterations where its
+    own IK guesses can take hundreds or fail (bench/bench_variants.py)."""
+    near = run.get("near") or []
+    if not near:
+        return None
+    at_nodes = sorted((n for n in near if n["at_nodes"]), key=lambda n: n["f"])
+    x = (at_nodes or near)[0]["x"]
+    return lambda t: built.dense(x, rt.P, t)
+
+
+def on_collocation_grid(task, solve_task: Callable, progress: Callable | None = None,
+                        motion: Callable | None = None) -> dict | None:
     """The task's result on a direct-collocation grid when its paper transcription found no
     motion (None when it is already collocation, or no grid gives a motion that keeps out of the
     surfaces and the body on every dense sample: collocation holds its rows at nodes and
     midpoints only, and between them a coarse grid can cut a bench's corner). The result's task
-    is the one solved (its `transcription` the grid's); `solver.transcription_fallback` says so."""
+    is the one solved (its `transcription` the grid's); `solver.transcription_fallback` says so.
+    `motion` (`nearest`): each grid starts from it (at most GRID_WARM_MAX_ITER iterations), then
+    from its own IK guesses."""
     from liftsim.problem.errors import SolveFailed
+    from liftsim.problem.structure import structure_key
+    from liftsim.solve import CAPACITY_SUFFIX, get_solver
 
     if task.transcription.kind != "paper":
         return None
     for n_nodes in COLLOCATION_NODES:
         grid = type(task).model_validate({**task.model_dump(mode="json"),
                                           "transcription": {"kind": "collocation", "n_nodes": n_nodes}})
+        seed = None
+        if motion is not None:  # the key solve_task gives the grid (liftsim.solve solve_with_band)
+            rt_grid = resolve(grid, None, grid.capacity)
+            key = structure_key(grid) + (f"/{CAPACITY_SUFFIX}" if rt_grid.strength_held else "")
+            x0 = get_solver(key)[0].guess_from(rt_grid, motion)
+            seed = {"solver": {"x_opt": [float(v) for v in x0], "structure_key": key}}
         try:
-            result = solve_task(grid, progress=progress, try_harder=False)
+            result = solve_task(grid, progress=progress, try_harder=False, initial_guess=seed,
+                                warm_max_iter=GRID_WARM_MAX_ITER)
         except SolveFailed:
             continue
         s = result["solver"]
@@ -104,7 +149,9 @@ def on_collocation_grid(task, solve_task: Callable, progress: Callable | None = 
             "from": task.transcription.model_dump(mode="json"), "to": {"kind": "collocation", "n_nodes": n_nodes},
             "note": (f"the paper transcription (10 time sequences) found no motion, from its own guesses or from "
                      f"an easier neighbour; this motion is the same task solved by direct collocation on "
-                     f"{n_nodes} nodes"),
+                     f"{n_nodes} nodes"
+                     + (", started from the paper transcription's nearest motion"
+                        if s.get("initial_guess") == "warm:x_opt" else "")),
         }
         return result
     return None

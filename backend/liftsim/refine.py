@@ -54,6 +54,9 @@ EXCHANGE = True
 # by the retry solver (transcription/paper.py, SLOT_RETRY_OPTIONS); the rounds of the floor-to-bench
 # variants that converge do so well within it (bench/bench_variants.py, CHANGELOG.md)
 ROUND_MAX_ITER = 150
+# and the retry stops after this many: the one retried round of those variants that converged took
+# about as many as ROUND_MAX_ITER; the ones that did not ran to Ipopt's max_iter and failed
+ROUND_RETRY_MAX_ITER = 300
 
 
 def sample_violations(built, x, rt) -> dict:
@@ -208,7 +211,8 @@ def hold_everywhere(run, built, slot_solver, sol, rt, progress=None, sizes=SLOT_
                            "status": stats["return_status"], "success": False, "solve_time_s": dt,
                            "retried": True})
             built = slot_solver(built.n_slots, retry=True)
-            sol_r, stats, dt = run(built, x, built.full_params(rt.P, times), bounds, progress, **warm)
+            sol_r, stats, dt = run(built, x, built.full_params(rt.P, times), bounds, progress,
+                                   max_iter=ROUND_RETRY_MAX_ITER, **warm)
         sol = sol_r
         rounds.append({"check_times_s": list(times), "iterations": int(stats["iter_count"]),
                        "status": stats["return_status"], "success": bool(stats["success"]),

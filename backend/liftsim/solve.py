@@ -149,20 +149,26 @@ def slot_solver_of(key: str, on_build: Callable[[float], None] | None = None):
 
 def solve_guesses(built: Transcription, rt, x_warm=None, multistart: int = 1, progress=None,
                   slot_solver: Callable[[int], Transcription] | None = None,
-                  ik_fallback: bool = True, max_iter: int | None = None) -> dict[str, Any]:
+                  ik_fallback: bool = True, max_iter: int | None = None,
+                  warm_max_iter: int | None = None) -> dict[str, Any]:
     """The solves of one task: the warm start (if any), then the deterministic IK guesses, each
     only after the previous failed (or the first `multistart` of them all); for limit_checks
     "adaptive" (`slot_solver` given), constraint generation after each converged solve. Returns
     the best run (converged first, then lowest objective: x, f, label, success, status,
     iterations, refinement), every attempt, and the solve and guess times. `ik_fallback` False:
     the warm start alone (a continuation step, liftsim.continuation); `max_iter`: each Ipopt solve
-    (the first and every limit-check round) stops unconverged after that many iterations."""
+    (the first and every limit-check round) stops unconverged after that many iterations;
+    `warm_max_iter`: the warm start's first solve alone does. The run's `near` lists, per
+    attempt, its final design vector, objective and whether it converged at the time sequences
+    (its limits then broken only between them): where the collocation fallback starts from
+    (liftsim.continuation `nearest`)."""
     bounds = built.bounds(rt)
     attempts = []
     total_solve = 0.0
     guess_time = 0.0
     guesses = _guesses(built, rt, x_warm)
     best = None
+    near = []
     n_tries = max(MAX_ATTEMPTS, multistart) + (x_warm is not None) if ik_fallback or x_warm is None else 1
     run = _run if max_iter is None else functools.partial(_run, max_iter=max_iter)
     for i in range(n_tries):
@@ -171,7 +177,8 @@ def solve_guesses(built: Transcription, rt, x_warm=None, multistart: int = 1, pr
         guess_time += time.perf_counter() - t_guess
         if x0 is None:
             break
-        sol_i, stats_i, dt = run(built, x0, rt.P, bounds, progress)
+        first = run if label != "warm:x_opt" or warm_max_iter is None else functools.partial(_run, max_iter=warm_max_iter)
+        sol_i, stats_i, dt = first(built, x0, rt.P, bounds, progress)
         total_solve += dt
         out = {"x": np.asarray(sol_i["x"]).ravel(), "f": float(sol_i["f"]), "label": label,
                "success": bool(stats_i["success"]), "status": stats_i["return_status"],
@@ -188,6 +195,7 @@ def solve_guesses(built: Transcription, rt, x_warm=None, multistart: int = 1, pr
                 out["status"] = rounds[-1]["status"]
             if not out["success"]:
                 out["status"] = "Limits_Not_Held_Between_Sequences"
+        near.append({"x": out["x"], "f": out["f"], "at_nodes": out["refinement"] is not None})
         attempts.append({"guess": i, "initial_guess": label, "status": out["status"],
                          "iterations": out["iterations"], "success": out["success"], "objective": out["f"],
                          **({"refinement_rounds": len(out["refinement"]["rounds"])} if out["refinement"] else {})})
@@ -195,11 +203,12 @@ def solve_guesses(built: Transcription, rt, x_warm=None, multistart: int = 1, pr
             best = out
         if best["success"] and i + 1 >= multistart:
             break
-    return {"best": best, "attempts": attempts, "solve_time_s": total_solve, "guess_time_s": guess_time}
+    return {"best": best, "attempts": attempts, "solve_time_s": total_solve, "guess_time_s": guess_time, "near": near}
 
 
 def solve_task(task, progress: Callable[[dict], None] | None = None, multistart: int = 1,
-               initial_guess: dict | None = None, try_harder: bool = True, capacity: str | None = None) -> dict[str, Any]:
+               initial_guess: dict | None = None, try_harder: bool = True, capacity: str | None = None,
+               warm_max_iter: int | None = None) -> dict[str, Any]:
     """Solve one task; raises TaskUnreachable before any solve, SolveFailed(reason, result).
 
     Observed postures (task `postures`) are observations (problem/observed.py): the task is
@@ -210,7 +219,8 @@ def solve_task(task, progress: Callable[[dict], None] | None = None, multistart:
     not fail on what was observed of it. Otherwise as `solve_with_band`.
 
     `capacity`: the task's field `capacity` (None, the default) or a value that replaces it, so
-    the result's `task` names the capacity it was solved with."""
+    the result's `task` names the capacity it was solved with. `warm_max_iter`: the warm start
+    (`initial_guess`) stops unconverged after that many iterations, and the IK guesses follow."""
     task = parse_task(task)
     if capacity is not None and capacity != task.capacity:
         task = parse_task({**task.model_dump(mode="json"), "capacity": capacity})
@@ -223,7 +233,8 @@ def solve_task(task, progress: Callable[[dict], None] | None = None, multistart:
         try:
             result = solve_with_band(solved, band, progress, multistart, initial_guess, explain=last and not observed,
                                      observed_as=task, hands_moved_cm=hands,
-                                     try_harder=try_harder and last and not observed, capacity=capacity)
+                                     try_harder=try_harder and last and not observed, capacity=capacity,
+                                     warm_max_iter=warm_max_iter)
         except SolveFailed:
             if last and not observed:
                 raise
@@ -232,7 +243,7 @@ def solve_task(task, progress: Callable[[dict], None] | None = None, multistart:
         return result
     # every band failed: the prediction without the observations, saying so
     result = solve_with_band(task.model_copy(update={"postures": None}), None, progress, multistart, initial_guess,
-                             try_harder=try_harder, capacity=capacity)
+                             try_harder=try_harder, capacity=capacity, warm_max_iter=warm_max_iter)
     result["task"] = _as_asked(task, result)
     rt = resolve(task)
     q = {o.label: np.asarray(_angles_at(result, o.t_s)) for o in observations(task)}
@@ -262,7 +273,7 @@ def _angles_at(result: dict, t_s: float) -> list[float]:
 def solve_with_band(task, band_deg: float | None, progress: Callable[[dict], None] | None = None,
                     multistart: int = 1, initial_guess: dict | None = None, explain: bool = True,
                     observed_as=None, hands_moved_cm: dict[str, float] | None = None,
-                    try_harder: bool = True, capacity: str = "read") -> dict[str, Any]:
+                    try_harder: bool = True, capacity: str = "read", warm_max_iter: int | None = None) -> dict[str, Any]:
     """Solve one task with its observed angles held within `band_deg` of their projections
     (None: within the tolerance; problem/resolved.resolve); raises SolveFailed(reason, result),
     whose reason says, with `explain`, whether the task solves with the centre of pressure free.
@@ -307,7 +318,7 @@ def solve_with_band(task, band_deg: float | None, progress: Callable[[dict], Non
         run, rt = held_run(solve_guesses, built, rt, resolve(task, band_deg), read, x_warm, multistart, progress,
                            slot_solver)
     else:
-        run = solve_guesses(built, rt, x_warm, multistart, progress, slot_solver)
+        run = solve_guesses(built, rt, x_warm, multistart, progress, slot_solver, warm_max_iter=warm_max_iter)
     if rt.strength_held and np.isfinite(rt.strength_factor) and not run["best"]["success"]:
         from liftsim.capacity_search import relax
 
@@ -368,9 +379,9 @@ def solve_with_band(task, band_deg: float | None, progress: Callable[[dict], Non
     if bounds is not None:
         solver_info["static_bounds"] = bounds
     if not best["success"] and try_harder and bound_reason is None:
-        from liftsim.continuation import on_collocation_grid
+        from liftsim.continuation import nearest, on_collocation_grid
 
-        on_grid = on_collocation_grid(task, solve_task, progress)
+        on_grid = on_collocation_grid(task, solve_task, progress, nearest(run, built, rt))
         if on_grid is not None:
             on_grid["solver"].update(paper_attempts=attempts, continuation=continuation,
                                      paper_iterations=sum(a["iterations"] for a in attempts),

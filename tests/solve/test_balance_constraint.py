@@ -164,3 +164,26 @@ def test_a_lift_off_balance_on_the_paper_grid_is_found_on_the_collocation_grid()
     assert held["solver"]["outcome"] == "solved" and held["solver"]["success"]
     assert held["task"]["transcription"]["kind"] == "collocation"
     assert held["analysis"]["balance"]["min_cop_margin_m"] > -0.002
+
+
+@pytest.mark.slow
+def test_the_collocation_fallback_starts_from_the_paper_transcriptions_nearest_motion():
+    """The same lift: the continuation's first warm start converges at the time sequences but
+    cannot hold its limits between them, so the continuation ends there (the next neighbours'
+    warm starts came back to the same point) and the grid starts from that motion
+    (liftsim.continuation `nearest`): it converges in fewer iterations than the same grid from
+    its own IK guesses, to a motion that holds the grid's limits and keeps the feet's balance."""
+    task = {**FLOOR_TO_BENCH, "box": {**FLOOR_TO_BENCH["box"], "mass": 16.0},
+            "end": {**FLOOR_TO_BENCH["end"], "x": 0.70}, "duration": 1.2}
+    held = solve_task(task)
+    s = held["solver"]
+    assert s["outcome"] == "solved" and s["initial_guess"] == "warm:x_opt"
+    assert "nearest motion" in s["transcription_fallback"]["note"]
+    tried = s["continuation"]["tried"]
+    assert len(tried) == 1 and tried[0]["limits_not_held_between"] and s["continuation"]["from"] is None
+    grid = {**task, "transcription": held["task"]["transcription"]}
+    cold = solve_task(grid, try_harder=False)["solver"]
+    assert cold["initial_guess"] == "ik"
+    assert s["iterations"] < cold["iterations"], (s["iterations"], cold["iterations"])
+    assert held["analysis"]["balance"]["min_cop_margin_m"] > -0.002
+    assert s["min_dense_clearance_m"] > -0.005

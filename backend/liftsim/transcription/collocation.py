@@ -189,22 +189,30 @@ class Collocation(Transcription):
 
     def initial_guess(self, rt):
         """IK start/end postures joined by a smoothstep (zero end velocities), τ from ID."""
-        N = self.n_nodes
         Tn = rt.duration
-        s = np.linspace(0.0, 1.0, N)
-        p_body, m_box = rt.p_body, rt.task.box.mass
         for qs, qe in ik_pairs_lazy(rt):
             d = (qe - qs)[None, :]
-            q = qs[None, :] + d * (3 * s**2 - 2 * s**3)[:, None]
-            qd = d * (6 * s - 6 * s**2)[:, None] / Tn
-            qdd = d * (6 - 12 * s)[:, None] / Tn**2
-            tau = np.asarray(inverse_dynamics.map(N)(q.T, qd.T, qdd.T, p_body, m_box)).T
-            h_n = Tn / (N - 1)
-            a0, a1 = qdd[:-1], qdd[1:]
-            q_m = q[:-1] + h_n / 2 * qd[:-1] + h_n**2 / 48 * (5 * a0 + a1)
-            qd_m = qd[:-1] + h_n / 8 * (3 * a0 + a1)
-            tau_m = np.asarray(inverse_dynamics.map(N - 1)(q_m.T, qd_m.T, ((a0 + a1) / 2).T, p_body, m_box)).T
-            yield np.r_[np.hstack([q, qd, qdd, tau]).ravel(), tau_m.ravel()]
+
+            def smoothstep(t, qs=qs, d=d):
+                s = (np.asarray(t, dtype=float) / Tn)[:, None]
+                return qs[None, :] + d * (3 * s**2 - 2 * s**3), d * (6 * s - 6 * s**2) / Tn, d * (6 - 12 * s) / Tn**2
+
+            yield self.guess_from(rt, smoothstep)
+
+    def guess_from(self, rt, motion) -> np.ndarray:
+        """The design vector of a motion given as `motion(t)` → (q, q̇, q̈), each (len(t), 5): its
+        states at the nodes, and τ from inverse dynamics at the nodes and at the intervals'
+        midpoints (of the grid's cubic, so the midpoint rows hold to rounding)."""
+        N, Tn = self.n_nodes, rt.duration
+        p_body, m_box = rt.p_body, rt.task.box.mass
+        q, qd, qdd = (np.asarray(v, dtype=float) for v in motion(np.linspace(0.0, Tn, N)))
+        tau = np.asarray(inverse_dynamics.map(N)(q.T, qd.T, qdd.T, p_body, m_box)).T
+        h_n = Tn / (N - 1)
+        a0, a1 = qdd[:-1], qdd[1:]
+        q_m = q[:-1] + h_n / 2 * qd[:-1] + h_n**2 / 48 * (5 * a0 + a1)
+        qd_m = qd[:-1] + h_n / 8 * (3 * a0 + a1)
+        tau_m = np.asarray(inverse_dynamics.map(N - 1)(q_m.T, qd_m.T, ((a0 + a1) / 2).T, p_body, m_box)).T
+        return np.r_[np.hstack([q, qd, qdd, tau]).ravel(), tau_m.ravel()]
 
     def node_times(self, x, P):
         return np.linspace(0.0, float(P[con.PARAM_INDEX["duration"]][0]), self.n_nodes)

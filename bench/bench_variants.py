@@ -70,15 +70,16 @@ def path(which: str):
 def where_iterations(s: dict) -> dict:
     """Iterations by where they went: the paper transcription's guesses that did not give the
     motion, the returned attempt's first (node-only) solve and its limit-check rounds, the
-    continuation's neighbours and warm starts, the collocation grid that gave the motion."""
+    continuation's neighbours and warm starts, the collocation grids (the one that gave the motion
+    and the coarser ones tried before it)."""
     out = dict.fromkeys(WHERE, 0)
     on_grid = "transcription_fallback" in s
     attempts = s.get("paper_attempts") or s["attempts"]
     for a in attempts:
         near = a["initial_guess"].startswith(("neighbour", "warm from neighbour"))
         out["continuation" if near else "failed guesses"] += a["iterations"]
-    if on_grid:
-        out["collocation"] = s["iterations"]
+    if on_grid:  # the grid that gave the motion and the coarser ones tried before it
+        out["collocation"] = s["iterations"] + sum(g["iterations"] for g in s["transcription_fallback"].get("grids_tried", []))
     elif s["success"]:  # the last attempt gave the motion: its first solve and its rounds
         rounds = sum(r["iterations"] for r in (s.get("refinement") or {}).get("rounds", []))
         last = attempts[-1]["iterations"]
@@ -96,8 +97,10 @@ def run_one(task: dict) -> dict:
     s = r["solver"]
     grid = (s.get("transcription_fallback") or {}).get("to")
     via = f"collocation {grid['n_nodes']}" if grid else (s.get("continuation") or {}).get("from") or ""
-    return {"outcome": s["outcome"], "iterations": s["iterations"] + s.get("paper_iterations", 0),
-            "solve_time_s": s["solve_time_s"] + s.get("paper_solve_time_s", 0.0),
+    grids = (s.get("transcription_fallback") or {}).get("grids_tried", [])  # the coarser grids not taken
+    return {"outcome": s["outcome"],
+            "iterations": s["iterations"] + s.get("paper_iterations", 0) + sum(g["iterations"] for g in grids),
+            "solve_time_s": s["solve_time_s"] + s.get("paper_solve_time_s", 0.0) + sum(g["solve_time_s"] for g in grids),
             "cpu_s": time.process_time() - c0, "wall_s": time.perf_counter() - t0, "reason": s.get("reason", ""),
             "via": via, "level": r["analysis"]["overall"]["level"], "where": where_iterations(s),
             "n_rounds": len((s.get("refinement") or {}).get("rounds", [])), "objective": s["objective"],

@@ -1,18 +1,20 @@
 """The docs' screenshots, taken by a person who then looks at them (`make screenshots`).
 
     .venv/bin/python bench/screenshots.py              # writes docs/screenshot-result.png, docs/screenshot-scene.png
-    .venv/bin/python bench/screenshots.py --out /tmp/shots
+    .venv/bin/python bench/screenshots.py --out /tmp/shots [--task task.json]
 
 Starts the real service (`liftsim serve` and one worker on a temporary SQLite database,
 tests/_live.py), submits the seed lift, and drives Debian's Chromium headless (Playwright):
 the result view at 1280×800 (docs/frontend.md, README) and the result view's 3D scene at
-1400×1000, both with playback paused on a still posture. Tests never write these files; this
+1400×1000, both with playback paused on a still posture. `--task`: another task (JSON) instead
+of the seed lift, to look at its result and scene. Tests never write these files; this
 script is the only thing that does.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -44,7 +46,7 @@ def _still_scene(page) -> None:
     page.wait_for_timeout(1500)
 
 
-def take(out: Path) -> list[Path]:
+def take(out: Path, task: dict = SEED_TASK) -> list[Path]:
     from playwright.sync_api import sync_playwright
 
     if not (ROOT / "frontend" / "dist" / "index.html").is_file():
@@ -53,9 +55,9 @@ def take(out: Path) -> list[Path]:
     written = []
     with live_service(n_workers=1) as svc, sync_playwright() as p:
         with httpx.Client(base_url=svc.base_url, timeout=60) as c:
-            job = svc.wait_for_job(c.post("/api/v1/jobs", json=SEED_TASK).raise_for_status().json()["id"])
+            job = svc.wait_for_job(c.post("/api/v1/jobs", json=task).raise_for_status().json()["id"])
         if job["status"] != "succeeded":
-            sys.exit(f"the seed lift did not solve: {job['status']} {job.get('error')}")
+            sys.exit(f"the task did not solve: {job['status']} {job.get('error')}")
         browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
         try:
             page = browser.new_page(viewport={"width": 1280, "height": 800})
@@ -85,7 +87,9 @@ def take(out: Path) -> list[Path]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", type=Path, default=ROOT / "docs", help="folder to write the PNGs to (default docs/)")
-    for path in take(ap.parse_args().out):
+    ap.add_argument("--task", type=Path, help="a task JSON file (default: the seed lift)")
+    a = ap.parse_args()
+    for path in take(a.out, json.loads(a.task.read_text()) if a.task else SEED_TASK):
         print(f"wrote {path}: look at it before committing")
 
 

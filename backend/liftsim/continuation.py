@@ -14,10 +14,13 @@ limits between them ends the continuation: the collocation grid starts from that
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 from liftsim.problem.resolved import resolve
 from liftsim.problem.task import DURATION_MAX_S
+
+if TYPE_CHECKING:
+    import numpy as np
 
 SLOWER = 1.5
 LIGHTER = 0.5
@@ -96,9 +99,9 @@ DENSE_CLEARANCE_TOL_M = 0.005
 GRID_WARM_MAX_ITER = 150
 
 
-def nearest(run: dict, built, rt) -> Callable | None:
-    """The paper transcription's motion nearest to a solution of the task, as `motion(t)` →
-    (q, q̇, q̈), or None: of the task's own solves (run["near"], liftsim.solve solve_guesses; its
+def nearest(run: dict) -> "np.ndarray | None":
+    """The design vector of the paper transcription's motion nearest to a solution of the task,
+    or None: of the task's own solves (run["near"], liftsim.solve solve_guesses; its
     continuation's warm starts included), one that converged at the time sequences and broke
     its limits only between them, the lowest objective first; else the first solve's final point
     (Ipopt's, where it gave up). Direct collocation holds the limits on its grid, not on the
@@ -108,25 +111,26 @@ def nearest(run: dict, built, rt) -> Callable | None:
     if not near:
         return None
     at_nodes = sorted((n for n in near if n["at_nodes"]), key=lambda n: n["f"])
-    x = (at_nodes or near)[0]["x"]
-    return lambda t: built.dense(x, rt.P, t)
+    return (at_nodes or near)[0]["x"]
 
 
 def on_collocation_grid(task, solve_task: Callable, progress: Callable | None = None,
-                        motion: Callable | None = None) -> dict | None:
+                        motion: Callable | None = None, warm_only: bool = False) -> dict | None:
     """The task's result on a direct-collocation grid when its paper transcription found no
     motion (None when it is already collocation, or no grid gives a motion that keeps out of the
     surfaces and the body on every dense sample: collocation holds its rows at nodes and
     midpoints only, and between them a coarse grid can cut a bench's corner). The result's task
-    is the one solved (its `transcription` the grid's); `solver.transcription_fallback` says so.
-    `motion` (`nearest`): each grid starts from it (at most GRID_WARM_MAX_ITER iterations), then
-    from its own IK guesses."""
+    is the one solved (its `transcription` the grid's); `solver.transcription_fallback` says so,
+    and lists the grids tried before it (`grids_tried`: outcome, iterations, Ipopt time).
+    `motion(t)` → (q, q̇, q̈) (the paper's `dense` of `nearest`): each grid starts from it (at
+    most GRID_WARM_MAX_ITER iterations), then, unless `warm_only`, from its own IK guesses."""
     from liftsim.problem.errors import SolveFailed
     from liftsim.problem.structure import structure_key
     from liftsim.solve import CAPACITY_SUFFIX, get_solver
 
-    if task.transcription.kind != "paper":
+    if task.transcription.kind != "paper" or (warm_only and motion is None):
         return None
+    tried: list[dict] = []
     for n_nodes in COLLOCATION_NODES:
         grid = type(task).model_validate({**task.model_dump(mode="json"),
                                           "transcription": {"kind": "collocation", "n_nodes": n_nodes}})
@@ -138,12 +142,17 @@ def on_collocation_grid(task, solve_task: Callable, progress: Callable | None = 
             seed = {"solver": {"x_opt": [float(v) for v in x0], "structure_key": key}}
         try:
             result = solve_task(grid, progress=progress, try_harder=False, initial_guess=seed,
-                                warm_max_iter=GRID_WARM_MAX_ITER)
-        except SolveFailed:
+                                warm_max_iter=GRID_WARM_MAX_ITER, ik_fallback=not warm_only)
+        except SolveFailed as e:
+            s = e.result["solver"]
+            tried.append({"n_nodes": n_nodes, "outcome": s["outcome"], "iterations": s["iterations"],
+                          "solve_time_s": s["solve_time_s"]})
             continue
         s = result["solver"]
         deepest = min(s.get("min_surface_clearance_m", 0.0), s.get("min_dense_clearance_m", 0.0))
         if deepest < -DENSE_CLEARANCE_TOL_M:
+            tried.append({"n_nodes": n_nodes, "outcome": f"cuts a surface or the body by {-1000 * deepest:.1f} mm",
+                          "iterations": s["iterations"], "solve_time_s": s["solve_time_s"]})
             continue
         s["transcription_fallback"] = {
             "from": task.transcription.model_dump(mode="json"), "to": {"kind": "collocation", "n_nodes": n_nodes},
@@ -152,6 +161,7 @@ def on_collocation_grid(task, solve_task: Callable, progress: Callable | None = 
                      f"{n_nodes} nodes"
                      + (", started from the paper transcription's nearest motion"
                         if s.get("initial_guess") == "warm:x_opt" else "")),
+            "grids_tried": tried,  # the coarser grids before it, not taken
         }
         return result
     return None

@@ -208,7 +208,7 @@ def solve_guesses(built: Transcription, rt, x_warm=None, multistart: int = 1, pr
 
 def solve_task(task, progress: Callable[[dict], None] | None = None, multistart: int = 1,
                initial_guess: dict | None = None, try_harder: bool = True, capacity: str | None = None,
-               warm_max_iter: int | None = None) -> dict[str, Any]:
+               warm_max_iter: int | None = None, ik_fallback: bool = True) -> dict[str, Any]:
     """Solve one task; raises TaskUnreachable before any solve, SolveFailed(reason, result).
 
     Observed postures (task `postures`) are observations (problem/observed.py): the task is
@@ -220,7 +220,8 @@ def solve_task(task, progress: Callable[[dict], None] | None = None, multistart:
 
     `capacity`: the task's field `capacity` (None, the default) or a value that replaces it, so
     the result's `task` names the capacity it was solved with. `warm_max_iter`: the warm start
-    (`initial_guess`) stops unconverged after that many iterations, and the IK guesses follow."""
+    (`initial_guess`) stops unconverged after that many iterations, and the IK guesses follow
+    (`ik_fallback` False: they do not)."""
     task = parse_task(task)
     if capacity is not None and capacity != task.capacity:
         task = parse_task({**task.model_dump(mode="json"), "capacity": capacity})
@@ -234,7 +235,7 @@ def solve_task(task, progress: Callable[[dict], None] | None = None, multistart:
             result = solve_with_band(solved, band, progress, multistart, initial_guess, explain=last and not observed,
                                      observed_as=task, hands_moved_cm=hands,
                                      try_harder=try_harder and last and not observed, capacity=capacity,
-                                     warm_max_iter=warm_max_iter)
+                                     warm_max_iter=warm_max_iter, ik_fallback=ik_fallback)
         except SolveFailed:
             if last and not observed:
                 raise
@@ -243,7 +244,8 @@ def solve_task(task, progress: Callable[[dict], None] | None = None, multistart:
         return result
     # every band failed: the prediction without the observations, saying so
     result = solve_with_band(task.model_copy(update={"postures": None}), None, progress, multistart, initial_guess,
-                             try_harder=try_harder, capacity=capacity, warm_max_iter=warm_max_iter)
+                             try_harder=try_harder, capacity=capacity, warm_max_iter=warm_max_iter,
+                             ik_fallback=ik_fallback)
     result["task"] = _as_asked(task, result)
     rt = resolve(task)
     q = {o.label: np.asarray(_angles_at(result, o.t_s)) for o in observations(task)}
@@ -273,7 +275,8 @@ def _angles_at(result: dict, t_s: float) -> list[float]:
 def solve_with_band(task, band_deg: float | None, progress: Callable[[dict], None] | None = None,
                     multistart: int = 1, initial_guess: dict | None = None, explain: bool = True,
                     observed_as=None, hands_moved_cm: dict[str, float] | None = None,
-                    try_harder: bool = True, capacity: str = "read", warm_max_iter: int | None = None) -> dict[str, Any]:
+                    try_harder: bool = True, capacity: str = "read", warm_max_iter: int | None = None,
+                    ik_fallback: bool = True) -> dict[str, Any]:
     """Solve one task with its observed angles held within `band_deg` of their projections
     (None: within the tolerance; problem/resolved.resolve); raises SolveFailed(reason, result),
     whose reason says, with `explain`, whether the task solves with the centre of pressure free.
@@ -318,7 +321,8 @@ def solve_with_band(task, band_deg: float | None, progress: Callable[[dict], Non
         run, rt = held_run(solve_guesses, built, rt, resolve(task, band_deg), read, x_warm, multistart, progress,
                            slot_solver)
     else:
-        run = solve_guesses(built, rt, x_warm, multistart, progress, slot_solver, warm_max_iter=warm_max_iter)
+        run = solve_guesses(built, rt, x_warm, multistart, progress, slot_solver, ik_fallback=ik_fallback,
+                            warm_max_iter=warm_max_iter)
     if rt.strength_held and np.isfinite(rt.strength_factor) and not run["best"]["success"]:
         from liftsim.capacity_search import relax
 
@@ -328,13 +332,17 @@ def solve_with_band(task, band_deg: float | None, progress: Callable[[dict], Non
         attempts0 = run["attempts"]
         run, rt, relaxed = relax(once, built, rt, run)
         run["attempts"] = attempts0 + run["attempts"]
-    bound_reason, bounds, continuation = None, None, None
+    bound_reason, bounds, continuation, x_near = None, None, None, None
     if not run["best"]["success"] and try_harder:
         from liftsim.problem.static_bound import impossible_reason
-        from liftsim.continuation import continue_from_neighbours
+        from liftsim.continuation import continue_from_neighbours, nearest, on_collocation_grid
 
         bound_reason, bounds = impossible_reason(rt)
-        if bound_reason is None:
+        if bound_reason is None:  # the grid from the nearest motion first: a few dozen iterations when it converges
+            x_near = nearest(run)
+            on_grid = on_collocation_grid(task, solve_task, progress, _motion(built, x_near, rt), warm_only=True)
+            if on_grid is not None:
+                return _grid_answer(on_grid, run["attempts"], None, run["solve_time_s"])
             run, continuation = continue_from_neighbours(run, built, rt, progress, slot_solver)
     best, attempts, total_solve, guess_time = run["best"], run["attempts"], run["solve_time_s"], run["guess_time_s"]
     build_time_s += sum(slot_builds)
@@ -381,12 +389,11 @@ def solve_with_band(task, band_deg: float | None, progress: Callable[[dict], Non
     if not best["success"] and try_harder and bound_reason is None:
         from liftsim.continuation import nearest, on_collocation_grid
 
-        on_grid = on_collocation_grid(task, solve_task, progress, nearest(run, built, rt))
+        x_then = nearest(run)  # a continuation's warm start may have come nearer; the same point failed
+        on_grid = on_collocation_grid(task, solve_task, progress,
+                                      None if x_then is x_near else _motion(built, x_then, rt))
         if on_grid is not None:
-            on_grid["solver"].update(paper_attempts=attempts, continuation=continuation,
-                                     paper_iterations=sum(a["iterations"] for a in attempts),
-                                     paper_solve_time_s=total_solve)
-            return on_grid
+            return _grid_answer(on_grid, attempts, continuation, total_solve)
     result = build_result(rt, built, x_opt, solver_info)
     if observations(task):
         q = np.degrees(built.dense(x_opt, rt.P, [o.t_s for o in observations(task)])[0])
@@ -420,6 +427,18 @@ def solve_with_band(task, band_deg: float | None, progress: Callable[[dict], Non
     result["solver"]["reason"] = reason
     result["analysis"] = analyse(result)
     raise SolveFailed(reason, result)
+
+
+def _motion(built: Transcription, x, rt) -> Callable | None:
+    """A design vector of `built` as motion(t) → (q, q̇, q̈) (None for None)."""
+    return None if x is None else (lambda t: built.dense(x, rt.P, t))
+
+
+def _grid_answer(on_grid: dict, attempts: list, continuation: dict | None, solve_time_s: float) -> dict:
+    """The collocation grid's result, with what the paper transcription tried before it."""
+    on_grid["solver"].update(paper_attempts=attempts, continuation=continuation,
+                             paper_iterations=sum(a["iterations"] for a in attempts), paper_solve_time_s=solve_time_s)
+    return on_grid
 
 
 def _counting(progress: Callable[[dict], None] | None) -> Callable[[dict], None] | None:

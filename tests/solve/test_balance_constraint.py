@@ -168,22 +168,45 @@ def test_a_lift_off_balance_on_the_paper_grid_is_found_on_the_collocation_grid()
 
 @pytest.mark.slow
 def test_the_collocation_fallback_starts_from_the_paper_transcriptions_nearest_motion():
-    """The same lift: the continuation's first warm start converges at the time sequences but
-    cannot hold its limits between them, so the continuation ends there (the next neighbours'
-    warm starts came back to the same point) and the grid starts from that motion
-    (liftsim.continuation `nearest`): it converges in fewer iterations than the same grid from
-    its own IK guesses, to a motion that holds the grid's limits and keeps the feet's balance."""
+    """The same lift: none of the paper transcription's own guesses converges, and before any
+    neighbour the grid starts from where the first of them stopped (liftsim.continuation
+    `nearest`): it converges in fewer iterations than the same grid from its own IK guesses, to a
+    motion that holds the grid's limits and keeps the feet's balance."""
     task = {**FLOOR_TO_BENCH, "box": {**FLOOR_TO_BENCH["box"], "mass": 16.0},
             "end": {**FLOOR_TO_BENCH["end"], "x": 0.70}, "duration": 1.2}
     held = solve_task(task)
     s = held["solver"]
     assert s["outcome"] == "solved" and s["initial_guess"] == "warm:x_opt"
     assert "nearest motion" in s["transcription_fallback"]["note"]
-    tried = s["continuation"]["tried"]
-    assert len(tried) == 1 and tried[0]["limits_not_held_between"] and s["continuation"]["from"] is None
+    assert s["continuation"] is None and not any(a["success"] for a in s["paper_attempts"])
     grid = {**task, "transcription": held["task"]["transcription"]}
     cold = solve_task(grid, try_harder=False)["solver"]
     assert cold["initial_guess"] == "ik"
     assert s["iterations"] < cold["iterations"], (s["iterations"], cold["iterations"])
     assert held["analysis"]["balance"]["min_cop_margin_m"] > -0.002
     assert s["min_dense_clearance_m"] > -0.005
+    for g in s["transcription_fallback"]["grids_tried"]:  # a coarser grid not taken, and why
+        assert g["n_nodes"] < grid["transcription"]["n_nodes"] and g["iterations"] > 0, g
+
+
+@pytest.mark.slow
+def test_a_continuation_ends_at_a_warm_start_that_holds_its_limits_only_at_the_sequences():
+    """The same lift, its continuation on its own: the first neighbour's warm start converges at
+    the time sequences but cannot hold its limits between them, and the continuation stops there
+    (the next neighbours' warm starts came back to the same point); that point is then the
+    nearest motion."""
+    from liftsim import solve as engine
+    from liftsim.continuation import continue_from_neighbours, nearest
+    from liftsim.problem.structure import structure_key
+
+    task = parse_task({**FLOOR_TO_BENCH, "box": {**FLOOR_TO_BENCH["box"], "mass": 16.0},
+                       "end": {**FLOOR_TO_BENCH["end"], "x": 0.70}, "duration": 1.2})
+    rt, key = resolve(task), structure_key(task)
+    built, slots = engine.get_solver(key)[0], engine.slot_solver_of(key)
+    own = engine.solve_guesses(built, rt, slot_solver=slots)
+    assert not own["best"]["success"] and not any(n["at_nodes"] for n in own["near"])
+    run, record = continue_from_neighbours(own, built, rt, None, slots)
+    assert record["from"] is None and len(record["tried"]) == 1, record
+    assert record["tried"][0]["neighbour_success"] and record["tried"][0]["limits_not_held_between"]
+    x = nearest(run)
+    assert any(n["at_nodes"] and n["x"] is x for n in run["near"])

@@ -3,7 +3,8 @@
     .venv/bin/python bench/posture_strips.py [--out docs]
 
 `--workplace-only`: only docs/posture-near-face-bench.svg and docs/posture-shelf-over-start.svg
-(the measured-surface lifts of tests/problem/test_measured_surfaces.py, surfaces drawn grey).
+(the measured-surface lifts of tests/problem/test_measured_surfaces.py, surfaces drawn grey),
+their numbers printed, not written to docs/figures/posture_strips.md (which holds every strip's).
 Writes docs/posture-default.svg, docs/posture-seed.svg and docs/posture-floor-to-bench.svg (the
 floor-to-bench lift of tests/solve/test_human_posture.py; stick figures from the result's
 `trajectory.points`, the box from `trajectory.box_corners`, the floor at −ankle_height, at 7
@@ -160,6 +161,8 @@ def millard_strips() -> str:
 if __name__ == "__main__":
     import figures
 
+    if "--workplace-only" in sys.argv:  # two of the strips: the figures file keeps every strip's numbers
+        sys.exit(main())
     with figures.tee(figures.FIGURES / "posture_strips.md", "The posture strips' key numbers",
                      'The seed lift in the default and the seed preset, the floor-to-bench lift and the Millard stoop1 strips (docs/objective.md, docs/postures.md): the key numbers printed beside the SVGs this script writes.', markdown=False):
         main()

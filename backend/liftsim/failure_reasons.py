@@ -25,10 +25,21 @@ def strength_shortfall(result: dict) -> str:
             f"at t = {t:.2f} s")
 
 
+# what ranks as one unit of violation, by the group's unit (its name's suffix): a centimetre, a
+# degree and a couple of newton-metres (liftsim.refine ranks 1 cm of penetration with 1 % of a
+# joint's torque scale, a few N·m), so that metres and newton-metres are not compared as numbers
+RANK_UNITS = (("_Nm", 2.0), ("_m", 0.01), ("_rad", float(np.radians(1.0))))
+
+
+def _rank(group: str, value: float) -> float:
+    return value / next((u for suffix, u in RANK_UNITS if group.endswith(suffix)), 1.0)
+
+
 def worst_violations(result: dict, tol: float = 1e-6) -> str:
-    """The constraint groups the failed solution still violates, worst first (the 'why')."""
+    """The constraint groups the failed solution still violates, worst first (the 'why'), each
+    group's violation counted in RANK_UNITS."""
     viol = result.get("solver", {}).get("constraint_violations") or {}
-    bad = sorted(((v, k) for k, v in viol.items() if v > tol), reverse=True)
+    bad = sorted(((v, k) for k, v in viol.items() if v > tol), key=lambda vk: _rank(vk[1], vk[0]), reverse=True)
     if not bad:
         return ""
     return "; still violated: " + ", ".join(f"{k} by {v:.3g}" for v, k in bad[:3])

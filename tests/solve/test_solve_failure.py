@@ -22,3 +22,13 @@ def test_infeasible_task_names_the_violated_constraint():
 
     failed = err.value.result
     assert failed["analysis"]["summary"] == analyse({k: v for k, v in failed.items() if k != "analysis"})["summary"]
+
+
+def test_violations_are_ranked_in_their_units_not_as_numbers():
+    """Half a metre off the wrist target ranks above 3.9 N·m of inverse-dynamics residual
+    (two units of a couple of N·m), which ranks above a hundredth of a radian (0.57°)."""
+    from liftsim.failure_reasons import worst_violations
+
+    viol = {"inverse_dynamics_Nm": 3.9, "wrist_start_m": 0.519, "rom_rad": 0.01, "floor_m": 0.0}
+    words = worst_violations({"solver": {"constraint_violations": viol}})
+    assert words == "; still violated: wrist_start_m by 0.519, inverse_dynamics_Nm by 3.9, rom_rad by 0.01"

@@ -40,10 +40,10 @@ SLOT_MARGINS = (2e-3, np.radians(0.05), 5e-4, 5e-4)
 # pushes chosen on 20 random-suite lifts and the two posture-check lifts, checked on 20 others
 # (docs/engine.md, "Speed"; mu_init 1e-5 and pushes 1e-6 before)
 # the node-only NLP (limit_checks "adaptive" first solves and "nodes") from an IK guess: its
-# converged solves on the floor-to-bench variants and the random-suite lifts take far fewer
+# converged solves on the floor-to-bench variants and the random-suite lifts take fewer
 # (bench/bench_variants.py, CHANGELOG.md); a guess still going at this budget is given up for the
 # next one rather than run to Ipopt's default
-NODE_ONLY_OPTIONS = {"ipopt.max_iter": 300}
+NODE_ONLY_OPTIONS = {"ipopt.max_iter": 150}
 # METIS ordering in MUMPS for the slot solvers: each slot row couples all 25 control points,
 # and on their KKT systems METIS factorises in less CPU than MUMPS's automatic choice
 # with the same iterations (bench/bench_orderings.py); the node-only solver keeps the

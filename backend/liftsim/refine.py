@@ -51,11 +51,12 @@ _COLLISION_SCORE_M = 0.01  # 1 cm of penetration ranks with 1 % of a torque scal
 NEAR = (0.02, np.radians(1.0), 0.003, 0.002)
 EXCHANGE = True
 # a round still going after this many iterations is stopped and solved again from the same start
-# by the retry solver (transcription/paper.py, SLOT_RETRY_OPTIONS); the rounds of the floor-to-bench
-# variants that converge do so well within it (bench/bench_variants.py, CHANGELOG.md)
-ROUND_MAX_ITER = 150
-# and the retry stops after this many: the one retried round of those variants that converged took
-# about as many as ROUND_MAX_ITER; the ones that did not ran to Ipopt's max_iter and failed
+# by the retry solver (transcription/paper.py, SLOT_RETRY_OPTIONS); on the floor-to-bench variants
+# and the random-suite lifts the few rounds past it reach the same motion retried, in less time
+# (CHANGELOG.md, "The collocation fallback from the paper's nearest motion")
+ROUND_MAX_ITER = 100
+# and the retry stops after this many: the retried rounds of those lifts that converged took fewer;
+# the ones that did not ran to Ipopt's max_iter and failed
 ROUND_RETRY_MAX_ITER = 300
 
 

@@ -156,9 +156,9 @@ def on_collocation_grid(task, solve_task: Callable, progress: Callable | None = 
             continue
         s["transcription_fallback"] = {
             "from": task.transcription.model_dump(mode="json"), "to": {"kind": "collocation", "n_nodes": n_nodes},
-            "note": (f"the paper transcription (10 time sequences) found no motion, from its own guesses or from "
-                     f"an easier neighbour; this motion is the same task solved by direct collocation on "
-                     f"{n_nodes} nodes"
+            "note": (f"the paper transcription (10 time sequences) found no motion, from its own guesses"
+                     + ("" if warm_only else " or from an easier neighbour")
+                     + f"; this motion is the same task solved by direct collocation on {n_nodes} nodes"
                      + (", started from the paper transcription's nearest motion"
                         if s.get("initial_guess") == "warm:x_opt" else "")),
             "grids_tried": tried,  # the coarser grids before it, not taken

@@ -187,6 +187,10 @@ def test_the_collocation_fallback_starts_from_the_paper_transcriptions_nearest_m
     assert s["min_dense_clearance_m"] > -0.005
     for g in s["transcription_fallback"]["grids_tried"]:  # a coarser grid not taken, and why
         assert g["n_nodes"] < grid["transcription"]["n_nodes"] and g["iterations"] > 0, g
+    from liftsim.cli.solve import summary  # `liftsim solve` says so, with the paper's attempts
+
+    line = next(ln for ln in summary(held).splitlines() if ln.startswith("fallback"))
+    assert "nearest motion" in line and f"{s['paper_iterations']} iterations" in line, line
 
 
 @pytest.mark.slow

@@ -32,6 +32,12 @@ def summary(result: dict) -> str:
         f"variables {s['n_variables']}   max violation {s['constraint_violation']:.2e}",
         "peak torque (dense samples):",
     ]
+    fallback = s.get("transcription_fallback")
+    if fallback:  # the paper transcription's attempts before the grid, and the coarser grids not taken
+        grids = "".join(f"; the {g['n_nodes']}-node grid: {g['outcome']} ({g['iterations']} iterations)"
+                        for g in fallback.get("grids_tried", []))
+        lines.insert(4, f"fallback    {fallback['note']}; the paper transcription's "
+                        f"{s.get('paper_iterations', 0)} iterations took {s.get('paper_solve_time_s', 0.0):.3f} s{grids}")
     # the numbers come from liftsim.analysis (joint load, balance), not recomputed here
     analysis = result["analysis"]
     for j, load in analysis["joint_load"]["joints"].items():

@@ -82,6 +82,7 @@ export function summaryPanel(r: Result): HTMLElement {
       ...dl("Objective", `${fmt(s.objective, 4)} (${objective})`, "objective"),
       ...dl("Solve time", `${fmt(s.solve_time_s, 2, "s")}${(s as { solver_reused?: boolean }).solver_reused ? " (cached solver)" : s.build_time_s !== undefined ? ` + build ${fmt(s.build_time_s, 2, "s")}` : ""}`, "solve-time"),
       ...dl("Iterations", String(s.iterations ?? "—"), "iterations"),
+      ...fallbackRow(s as FallbackSolver, dl),
       ...dl("Seed TMA (body without the box), closest to heel or toe", `${display("min_margin_m", tmaMargin)} cm`, "margin", "muted")));
   return h("div", { class: "summary-inner" },
     h("dl", {},
@@ -91,6 +92,17 @@ export function summaryPanel(r: Result): HTMLElement {
       ...dl("Balance (centre of pressure), closest to heel or toe", bal.text, "balance", bal.level, bal.atBound),
     ),
     peaks, solver);
+}
+
+/** A result the collocation grid gave after the paper transcription found no motion: the
+ * engine's note, and what the paper transcription spent before it (solver.transcription_fallback). */
+type FallbackSolver = { transcription_fallback?: { note: string }; paper_iterations?: number; paper_solve_time_s?: number };
+
+function fallbackRow(s: FallbackSolver, dl: (term: string, value: string, id: string, cls?: string, stacked?: boolean) => HTMLElement[]): HTMLElement[] {
+  const fb = s.transcription_fallback;
+  if (!fb) return [];
+  const before = s.paper_iterations !== undefined ? ` (before it, the paper transcription: ${s.paper_iterations} iterations, ${fmt(s.paper_solve_time_s, 2, "s")})` : "";
+  return dl("Transcription", `${fb.note}${before}`, "fallback", "", true);
 }
 
 export async function downloadLinks(id: string): Promise<HTMLElement> {

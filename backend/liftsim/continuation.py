@@ -1,7 +1,10 @@
-"""Trying harder before saying "not_found": continuation from an easier neighbour.
+"""Trying harder before saying "not_found": the collocation grid from the paper transcription's
+nearest motion, continuation from an easier neighbour, the grid from its own guesses.
 
 When no initial guess of a task converges (and no static bound says it is impossible,
-problem/static_bound.py), the same task is solved from the solution of a neighbour that is
+problem/static_bound.py), the collocation grid is first started from the paper transcription's
+nearest motion (`nearest`, `on_collocation_grid` with `warm_only`; liftsim.solve solve_with_band).
+When that gives no motion, the same task is solved from the solution of a neighbour that is
 easier in one workplace number: slower (the duration × SLOWER, at most the longest task), lighter
 (the box mass × LIGHTER), or both. A neighbour has the same structure key (only NLP parameters
 change), so its design vector is a warm start for the task (liftsim.solve warm_guess); when the

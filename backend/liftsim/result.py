@@ -94,7 +94,8 @@ def constraint_report(rt, q_nodes, tau_nodes, qd_nodes, qdd_nodes) -> dict:
         "inverse_dynamics_Nm": float(np.abs(tau_nodes - ev["tau"]).max()),
         "wrist_start_m": float(np.hypot(wr[0, 0] - task.start.x, wr[1, 0] - task.start.y)),
         "wrist_end_m": float(np.hypot(wr[0, -1] - task.end.x, wr[1, -1] - task.end.y)),
-        "elevating_m": float(max(0.0, -np.diff(wr[1]).min())),
+        # seed eq. (17) as the NLP holds it: relaxed above the destination (constraints.elevating)
+        "elevating_m": float(max(0.0, (np.minimum(wr[1][:-1], task.end.y) - wr[1][1:]).max())),
         "rom_rad": float(max(0.0, (lo_q - q_nodes).max(), (q_nodes - hi_q).max())),
         "torque_Nm": float(max(0.0, (lo_t - tau_nodes).max(), (tau_nodes - hi_t).max())),
         "collision_m": float(max(0.0, -coll.min())),

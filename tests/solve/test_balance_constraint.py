@@ -185,6 +185,8 @@ def test_the_collocation_fallback_starts_from_the_paper_transcriptions_nearest_m
     assert s["iterations"] < cold["iterations"], (s["iterations"], cold["iterations"])
     assert held["analysis"]["balance"]["min_cop_margin_m"] > -0.002
     assert s["min_dense_clearance_m"] > -0.005
+    # the box comes down onto the bench from above: the relaxed eq. (17), held, not reported broken
+    assert s["constraint_violations"]["elevating_m"] < 1e-6, s["constraint_violations"]
     for g in s["transcription_fallback"]["grids_tried"]:  # a coarser grid not taken, and why
         assert g["n_nodes"] < grid["transcription"]["n_nodes"] and g["iterations"] > 0, g
     from liftsim.cli.solve import summary  # `liftsim solve` says so, with the paper's attempts

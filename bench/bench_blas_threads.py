@@ -78,8 +78,8 @@ def main(argv=None) -> int:
     print("\n".join(lines))
     figures.write(a.out, "OpenBLAS threads under Ipopt's MUMPS",
                   "Four solves (three floor-to-bench variants and the seed lift) in a fresh process each run, "
-                  "with one OpenBLAS thread (LiftSim's default, `LIFTSIM` setting `blas_threads`, environment "
-                  "OPENBLAS_NUM_THREADS) and with one per core, in turn.", lines)
+                  "with one OpenBLAS thread (LiftSim's default: the setting `blas_threads`, environment variable "
+                  "OPENBLAS_NUM_THREADS, docs/settings.md) and with one per core, in turn.", lines)
     return 0
 
 

@@ -20,6 +20,18 @@ def _fail(code: int, msg: str) -> int:
     return code
 
 
+def _fallback_line(s: dict) -> list[str]:
+    """For a result the collocation grid gave: the note, the paper transcription's attempts before
+    it, and the coarser grids not taken (solver.transcription_fallback); else nothing."""
+    fallback = s.get("transcription_fallback")
+    if not fallback:
+        return []
+    grids = "".join(f"; the {g['n_nodes']}-node grid: {g['outcome']} ({g['iterations']} iterations)"
+                    for g in fallback.get("grids_tried", []))
+    return [f"fallback    {fallback['note']}; the paper transcription's {s.get('paper_iterations', 0)} iterations "
+            f"took {s.get('paper_solve_time_s', 0.0):.3f} s{grids}"]
+
+
 def summary(result: dict) -> str:
     s = result["solver"]
     lines = [
@@ -30,14 +42,9 @@ def summary(result: dict) -> str:
         + (f"   secondary {s['secondary_term']['kind']} ×{s['secondary_term']['weight']}" if s.get("secondary_term") else ""),
         f"times       build {s['build_time_s']:.3f} s   solve {s['solve_time_s']:.3f} s   "
         f"variables {s['n_variables']}   max violation {s['constraint_violation']:.2e}",
+        *_fallback_line(s),
         "peak torque (dense samples):",
     ]
-    fallback = s.get("transcription_fallback")
-    if fallback:  # the paper transcription's attempts before the grid, and the coarser grids not taken
-        grids = "".join(f"; the {g['n_nodes']}-node grid: {g['outcome']} ({g['iterations']} iterations)"
-                        for g in fallback.get("grids_tried", []))
-        lines.insert(4, f"fallback    {fallback['note']}; the paper transcription's "
-                        f"{s.get('paper_iterations', 0)} iterations took {s.get('paper_solve_time_s', 0.0):.3f} s{grids}")
     # the numbers come from liftsim.analysis (joint load, balance), not recomputed here
     analysis = result["analysis"]
     for j, load in analysis["joint_load"]["joints"].items():

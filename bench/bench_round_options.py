@@ -3,13 +3,16 @@ than today's, beside today's in one process: iterations, objective and motion.
 
     .venv/bin/python bench/bench_round_options.py [--out docs/figures/round_options.md]
 
-Settings tried (each against "today"): "fill", a violated stretch also gets check times inside
+Settings tried (each against "today"): "filter held", the rounds' line search without
+accept_after_max_steps (transcription/paper.py SLOT_WARM_START_OPTIONS), as the rounds were
+before it; "fill", a violated stretch also gets check times inside
 it, at most T/18 apart, besides its peaks and ends (fewer rounds, more slots in the first);
 "barrier 1e-2", the rounds' warm start with μ₀ and pushes 10⁻² instead of 10⁻⁴ (fewer iterations
 per round). A round's slots and barrier decide which local solution the rounds end in, so the
 motions move: the table counts the variants whose objective is lower / higher than today's
-(by more than 1e-4) and those whose joint angles move by more than 2°. Today's settings are kept
-in liftsim; this is the evidence for keeping them.
+(by more than 1e-4) and those whose joint angles move by more than 2°, and the median and
+slowest Ipopt solve time (the settings run one after another in the same process, so compare
+them on a quiet machine). Today's settings are kept in liftsim; this is the evidence for them.
 """
 
 from __future__ import annotations
@@ -62,8 +65,11 @@ _TODAY_NEW_TIMES = refine.new_check_times
 
 @contextlib.contextmanager
 def setting(name: str):
-    saved = dict(paper.SLOT_WARM_START_OPTIONS)
-    if name == "fill":
+    saved, saved_retry = dict(paper.SLOT_WARM_START_OPTIONS), dict(paper.SLOT_RETRY_OPTIONS)
+    if name == "filter held":
+        for opts in (paper.SLOT_WARM_START_OPTIONS, paper.SLOT_RETRY_OPTIONS):
+            opts.pop("ipopt.accept_after_max_steps")
+    elif name == "fill":
         refine.new_check_times = _fill_times
     elif name == "barrier 1e-2":
         paper.SLOT_WARM_START_OPTIONS.update({k: 1e-2 for k in ("ipopt.mu_init", "ipopt.warm_start_bound_push",
@@ -75,8 +81,9 @@ def setting(name: str):
         yield
     finally:
         refine.new_check_times = _TODAY_NEW_TIMES
-        paper.SLOT_WARM_START_OPTIONS.clear()
-        paper.SLOT_WARM_START_OPTIONS.update(saved)
+        for opts, kept in ((paper.SLOT_WARM_START_OPTIONS, saved), (paper.SLOT_RETRY_OPTIONS, saved_retry)):
+            opts.clear()
+            opts.update(kept)
         for k in [k for k in solve._CACHE if "/slots/" in k]:
             del solve._CACHE[k]
 
@@ -85,7 +92,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="docs/figures/round_options.md")
     a = ap.parse_args(argv)
-    names = ["today", "fill", "barrier 1e-2"]
+    names = ["today", "filter held", "fill", "barrier 1e-2"]
     rows = {n: [] for n in names}
     for n in names:
         with setting(n):
@@ -94,7 +101,8 @@ def main(argv=None) -> int:
                 rows[n].append(run_one(variant(m, x, d)))
             print(n, "done", flush=True)
     lines = []
-    head = ["setting", "solved", "iterations: median", "most", "total", "rounds: total iterations",
+    head = ["setting", "solved", "solve s: median", "slowest", "iterations: median", "most", "total",
+            "rounds: total iterations",
             "motions moved > 2°", "objective lower / higher than today's", "largest rise of an objective"]
     table = []
     for n in names:
@@ -102,7 +110,8 @@ def main(argv=None) -> int:
         it = [r["iterations"] for r in s]
         moved = sum(max_angle_diff_deg(r, t) > 2.0 for r, t in zip(rows[n], rows["today"]))
         df = [r["objective"] / t["objective"] - 1 for r, t in zip(rows[n], rows["today"])]
-        table.append([n, f"{len(s)}/27", f"{np.median(it):.0f}", max(it), sum(it),
+        ts = [r["solve_time_s"] for r in s]
+        table.append([n, f"{len(s)}/27", f"{np.median(ts):.3f}", f"{max(ts):.2f}", f"{np.median(it):.0f}", max(it), sum(it),
                       sum(r["where"]["rounds"] for r in rows[n])]
                      + ([moved, f"{sum(d < -1e-5 for d in df)} / {sum(d > 1e-5 for d in df)}",
                          f"{100 * max(df):+.1f} %"] if n != "today" else ["—", "—", "—"]))

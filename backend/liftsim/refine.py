@@ -51,9 +51,11 @@ _COLLISION_SCORE_M = 0.01  # 1 cm of penetration ranks with 1 % of a torque scal
 NEAR = (0.02, np.radians(1.0), 0.003, 0.002)
 EXCHANGE = True
 # a round still going after this many iterations is stopped and solved again from the same start
-# by the retry solver (transcription/paper.py, SLOT_RETRY_OPTIONS); on the floor-to-bench variants
-# and the random-suite lifts the few rounds past it reach the same motion retried, in less time
-# (CHANGELOG.md, "The collocation fallback from the paper's nearest motion")
+# by the retry solver (transcription/paper.py, SLOT_RETRY_OPTIONS); when it was set, the few rounds
+# past it on the floor-to-bench variants and the random-suite lifts reached the same motion
+# retried, in less time (CHANGELOG.md, "The collocation fallback from the paper's nearest
+# motion"); since the rounds accept a trial point after one backtrack none of those rounds reaches
+# it, and it stays as the guard it was for the lifts that do
 ROUND_MAX_ITER = 100
 # and the retry stops after this many: the retried rounds of those lifts that converged took fewer;
 # the ones that did not ran to Ipopt's max_iter and failed

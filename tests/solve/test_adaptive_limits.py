@@ -103,12 +103,12 @@ def test_exchange_frees_only_the_slack_check_times():
 
 @pytest.mark.slow
 def test_a_lift_that_fills_every_slot_holds_its_limits_by_exchanging_them():
-    # the floor-to-bench lift (tests/solve/test_human_posture.py), 12 kg placed 55 cm out in 1.2 s:
-    # its rounds need more check times than the largest slot solver has; without the exchange
-    # the paper transcription left its limits broken and only the collocation grid solved it
+    # the floor-to-bench lift (tests/solve/test_human_posture.py), 16 kg placed 55 cm out in 1.2 s:
+    # its rounds need more check times than the largest slot solver has, so some are freed
     from test_human_posture import FLOOR_TO_BENCH
 
-    r = solve_task(dict(FLOOR_TO_BENCH, end={**FLOOR_TO_BENCH["end"], "x": 0.55}, duration=1.2))
+    r = solve_task(dict(FLOOR_TO_BENCH, box={**FLOOR_TO_BENCH["box"], "mass": 16.0},
+                        end={**FLOOR_TO_BENCH["end"], "x": 0.55}, duration=1.2))
     s = r["solver"]
     assert "transcription_fallback" not in s and s["refinement"]["holds_everywhere"]
     times = [set(r_["check_times_s"]) for r_ in s["refinement"]["rounds"]]
@@ -118,15 +118,17 @@ def test_a_lift_that_fills_every_slot_holds_its_limits_by_exchanging_them():
 
 
 @pytest.mark.slow
-def test_a_round_solved_again_counts_once():
+def test_a_round_solved_again_counts_once(monkeypatch):
     """A limit-check round stopped at refine.ROUND_MAX_ITER and solved again by the retry solver
     leaves two entries in the refinement report, the first marked `retried`; the count of rounds
     (the rounds' budget, the failure message) counts it once. The floor-to-bench lift with 16 kg
-    placed 70 cm out in 1.5 s has such a round (bench/bench_variants.py)."""
+    placed 70 cm out in 1.5 s, with the rounds' budget lowered to 20 iterations: both of its
+    rounds take more."""
     from liftsim import refine
 
     from test_human_posture import FLOOR_TO_BENCH
 
+    monkeypatch.setattr(refine, "ROUND_MAX_ITER", 20)
     task = copy.deepcopy(FLOOR_TO_BENCH)
     task["box"]["mass"], task["end"]["x"] = 16.0, 0.70
     rounds = solve_task(task)["solver"]["refinement"]["rounds"]

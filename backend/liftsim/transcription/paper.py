@@ -48,9 +48,17 @@ NODE_ONLY_OPTIONS = {"ipopt.max_iter": 150}
 # and on their KKT systems METIS factorises in less CPU than MUMPS's automatic choice
 # with the same iterations (bench/bench_orderings.py); the node-only solver keeps the
 # automatic choice, with which it takes fewer iterations
+# A round starts at the previous optimum with its new slot rows broken; there Ipopt's filter line
+# search rejected trial step after trial step and the iterates crept, several backtracks each,
+# until its watchdog let a step through. accept_after_max_steps 1 (Ipopt's options reference,
+# coin-or.github.io/Ipopt/OPTIONS.html, "Line Search") accepts the trial point after one
+# backtrack. A round still converges to Ipopt's tolerances and is checked on every sample after
+# it, so what can change is which local optimum a round reaches, not whether the motion holds the
+# limits (bench/bench_variants.py; CHANGELOG.md, "Rounds that no longer creep")
 SLOT_WARM_START_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-4,
                            "ipopt.warm_start_bound_push": 1e-4, "ipopt.warm_start_mult_bound_push": 1e-4,
-                           "ipopt.warm_start_slack_bound_push": 1e-4, "ipopt.mumps_pivot_order": 5}
+                           "ipopt.warm_start_slack_bound_push": 1e-4, "ipopt.mumps_pivot_order": 5,
+                           "ipopt.accept_after_max_steps": 1}
 # a round that has not converged in refine.ROUND_MAX_ITER iterations is solved again from the same
 # start with a larger barrier and pushes: far from the previous solution (a box that must go round
 # a corner it went through) μ₀ = 10⁻⁴ holds the iterates at the old active set; on the

@@ -39,29 +39,16 @@ from liftsim.measure.format import MeasuredLift
 from liftsim.measure.task import ExtractionError
 from liftsim.problem.structure import structure_key
 from liftsim.worker.child import to_json
+from liftsim.worker.driver import LeasedDriver, Stopped
 
 log = logging.getLogger("liftsim.worker")
 
-WAIT_POLL_S = 0.1  # between looks at an evaluation's inner jobs when there is nothing to solve
 
 
-class _Stopped(Exception):
-    """The driver stops without a result: `outcome` is what run_claim reports."""
-
-    def __init__(self, outcome: str):
-        super().__init__(outcome)
-        self.outcome = outcome
-
-
-class CalibrationDriver:
+class CalibrationDriver(LeasedDriver):
     def __init__(self, worker, claim: queue.Claim):
-        self.w, self.s = worker, worker.settings
-        self.job, self.token = claim.job_id, claim.token
-        self.spec: dict[str, Any] = claim.task
+        super().__init__(worker, claim)
         self.cal_id: str = self.spec["calibration_id"]
-        self.pending: dict | None = None
-        self.last_hb = self.last_progress = time.monotonic()
-        self.lost = False
         self.done = 0
         self.evaluations_max = 0
 
@@ -77,7 +64,7 @@ class CalibrationDriver:
             except ValueError as exc:  # a measurement gone or unreadable: the request cannot be run
                 return self.w._finish_fail(self.job, self.token, str(exc))
             result = self._calibrate(trials)
-        except _Stopped as exc:
+        except Stopped as exc:
             log.info("worker %s: calibration %s %s", self.w.worker_id, self.cal_id, exc.outcome)
             return exc.outcome
         except Exception as exc:  # e.g. the database gone for longer than _db retries: tried again (replayed)
@@ -161,7 +148,7 @@ class CalibrationDriver:
             if res is None:  # the job failed for good (its child died on every attempt), or was cancelled
                 if status != JobStatus.failed:
                     self._tick(force=True)
-                    raise _Stopped("abandoned" if self.lost else f"stopped: inner solve {status}")
+                    raise Stopped("abandoned" if self.lost else f"stopped: inner solve {status}")
                 errors[t.name] = {"failed": True, "status": f"inner solve failed: {error}"}
                 continue
             errors[t.name] = res["error"]
@@ -172,17 +159,7 @@ class CalibrationDriver:
         return errors
 
     def _wait(self, ids: list[str]) -> dict:
-        while True:
-            self._check()
-            ended = self.w._db(calibrations.outcomes, ids)
-            if ended is not None:
-                return ended
-            claim = self.w._claim(drivers=False)
-            if claim is not None:
-                self.w.run_job(claim)
-            else:
-                self._tick()
-                time.sleep(WAIT_POLL_S)
+        return self._wait_for(lambda: self.w._db(calibrations.outcomes, ids))
 
     # ------------------------------------------------------------ lease, progress, stop
     def _progress(self, phase: str, p: dict) -> None:
@@ -194,26 +171,3 @@ class CalibrationDriver:
                         "best_weights": p["best_weights"], "failed": p["failed"], "elapsed_s": elapsed,
                         "eta_s": elapsed / self.done * max(0, self.evaluations_max - self.done)}
         self._tick()
-
-    def _tick(self, force: bool = False) -> None:
-        """Renew the driver's lease (with the newest progress) when due; notes a lost lease."""
-        now = time.monotonic()
-        due_progress = self.pending is not None and now - self.last_progress >= self.s.progress_min_interval_s
-        if not (force or due_progress or now - self.last_hb >= self.s.heartbeat_seconds):
-            return
-        ok = self.w._db_quiet(queue.heartbeat, self.job, self.token, self.s.lease_seconds,
-                              self.pending if due_progress or force else None)
-        if ok is False:  # cancelled, deleted, or another worker holds the driver now
-            self.lost = True
-        elif ok:
-            self.last_hb = now
-            if self.pending is not None and (due_progress or force):
-                self.last_progress, self.pending = now, None
-
-    def _check(self) -> None:
-        if self.lost:
-            raise _Stopped("abandoned")
-        if self.w.abort or self.w.stop_requested_at is not None:
-            self._tick(force=True)  # the progress so far stays readable while it waits
-            self.w._db_quiet(queue.release, self.job, self.token, persist=not self.w.abort)
-            raise _Stopped("released")

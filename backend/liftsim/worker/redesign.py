@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import logging
 import time
-from typing import Any
 
 from liftsim.db import queue, redesigns
 from liftsim.db.status import JobKind, JobStatus
@@ -32,28 +31,16 @@ from liftsim.problem.structure import structure_key
 from liftsim.problem.task import normalise_task
 from liftsim.redesign import attach, redesign, sentence
 from liftsim.worker.child import to_json
+from liftsim.worker.driver import LeasedDriver, Stopped
 
 log = logging.getLogger("liftsim.worker")
 
-WAIT_POLL_S = 0.1  # between looks at a solve when there is nothing to solve meanwhile
 
-
-class _Stopped(Exception):
-    def __init__(self, outcome: str):
-        super().__init__(outcome)
-        self.outcome = outcome
-
-
-class RedesignDriver:
+class RedesignDriver(LeasedDriver):
     def __init__(self, worker, claim: queue.Claim):
-        self.w, self.s = worker, worker.settings
-        self.job, self.token = claim.job_id, claim.token
-        self.spec: dict[str, Any] = claim.task
+        super().__init__(worker, claim)
         self.parent_id: str = self.spec["job_id"]
-        self.pending: dict | None = None
-        self.last_hb = self.last_progress = time.monotonic()
         self.t0 = time.monotonic()
-        self.lost = False
 
     def run(self) -> str:
         log.info("worker %s: redesign of %s (job %s attempt %d)", self.w.worker_id, self.parent_id, self.job, self.token)
@@ -68,7 +55,7 @@ class RedesignDriver:
             self._tick(force=True)
             items = redesign(task, result, self._search_solve, progress=self._progress,
                              levers=tuple(self.spec["levers"]), confirm=self._confirm)
-        except _Stopped as exc:
+        except Stopped as exc:
             log.info("worker %s: redesign %s %s", self.w.worker_id, self.job, exc.outcome)
             if exc.outcome == "abandoned":
                 self.w._db_quiet(queue.cancel_redesign_solves, self.parent_id)
@@ -113,23 +100,12 @@ class RedesignDriver:
 
     def _result(self, job_id: str) -> dict:
         """The job's result once it has ended; SolveFailed when it found no motion."""
-        while True:
-            self._check()
-            ended = self.w._db(redesigns.outcome, job_id)
-            if ended is not None:
-                break
-            claim = self.w._claim(drivers=False)
-            if claim is not None:
-                self.w.run_job(claim)
-            else:
-                self._tick()
-                time.sleep(WAIT_POLL_S)
-        status, error, result = ended
+        status, error, result = self._wait_for(lambda: self.w._db(redesigns.outcome, job_id))
         if status == JobStatus.succeeded and result is not None:
             return result
         if status in (JobStatus.cancelled, "deleted"):
             self._tick(force=True)
-            raise _Stopped("abandoned" if self.lost else f"stopped: a solve of the redesign was {status}")
+            raise Stopped("abandoned" if self.lost else f"stopped: a solve of the redesign was {status}")
         raise SolveFailed(error or f"solve {status}", result)
 
     # ------------------------------------------------------------ lease, progress, stop
@@ -137,25 +113,3 @@ class RedesignDriver:
         self.pending = {"phase": "redesign", "solves_done": done, "solves_max": planned, "lever": field,
                         "elapsed_s": time.monotonic() - self.t0}
         self._tick()
-
-    def _tick(self, force: bool = False) -> None:
-        now = time.monotonic()
-        due_progress = self.pending is not None and now - self.last_progress >= self.s.progress_min_interval_s
-        if not (force or due_progress or now - self.last_hb >= self.s.heartbeat_seconds):
-            return
-        ok = self.w._db_quiet(queue.heartbeat, self.job, self.token, self.s.lease_seconds,
-                              self.pending if due_progress or force else None)
-        if ok is False:
-            self.lost = True
-        elif ok:
-            self.last_hb = now
-            if self.pending is not None and (due_progress or force):
-                self.last_progress, self.pending = now, None
-
-    def _check(self) -> None:
-        if self.lost:
-            raise _Stopped("abandoned")
-        if self.w.abort or self.w.stop_requested_at is not None:
-            self._tick(force=True)
-            self.w._db_quiet(queue.release, self.job, self.token, persist=not self.w.abort)
-            raise _Stopped("released")

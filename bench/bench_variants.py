@@ -71,15 +71,17 @@ def where_iterations(s: dict) -> dict:
     """Iterations by where they went: the paper transcription's guesses that did not give the
     motion, the returned attempt's first (node-only) solve and its limit-check rounds, the
     continuation's neighbours and warm starts, the collocation grids (the one that gave the motion
-    and the coarser ones tried before it)."""
+    and the ones tried before it, or those a failed solve tried)."""
     out = dict.fromkeys(WHERE, 0)
     on_grid = "transcription_fallback" in s
     attempts = s.get("paper_attempts") or s["attempts"]
     for a in attempts:
         near = a["initial_guess"].startswith(("neighbour", "warm from neighbour"))
         out["continuation" if near else "failed guesses"] += a["iterations"]
-    if on_grid:  # the grid that gave the motion and the coarser ones tried before it
+    if on_grid:  # the grid that gave the motion and the ones tried before it
         out["collocation"] = s["iterations"] + sum(g["iterations"] for g in s["transcription_fallback"].get("grids_tried", []))
+    elif s.get("grids_tried"):  # no grid gave a motion: what they spent
+        out["collocation"] = sum(g["iterations"] for g in s["grids_tried"])
     elif s["success"]:  # the last attempt gave the motion: its first solve and its rounds
         rounds = sum(r["iterations"] for r in (s.get("refinement") or {}).get("rounds", []))
         last = attempts[-1]["iterations"]
@@ -97,7 +99,7 @@ def run_one(task: dict) -> dict:
     s = r["solver"]
     grid = (s.get("transcription_fallback") or {}).get("to")
     via = f"collocation {grid['n_nodes']}" if grid else (s.get("continuation") or {}).get("from") or ""
-    grids = (s.get("transcription_fallback") or {}).get("grids_tried", [])  # the coarser grids not taken
+    grids = (s.get("transcription_fallback") or s).get("grids_tried", [])  # the grids not taken
     return {"outcome": s["outcome"],
             "iterations": s["iterations"] + s.get("paper_iterations", 0) + sum(g["iterations"] for g in grids),
             "solve_time_s": s["solve_time_s"] + s.get("paper_solve_time_s", 0.0) + sum(g["solve_time_s"] for g in grids),

@@ -118,22 +118,25 @@ def nearest(run: dict) -> "np.ndarray | None":
 
 
 def on_collocation_grid(task, solve_task: Callable, progress: Callable | None = None,
-                        motion: Callable | None = None, warm_only: bool = False) -> dict | None:
+                        motion: Callable | None = None, warm_only: bool = False,
+                        tried: list[dict] | None = None) -> dict | None:
     """The task's result on a direct-collocation grid when its paper transcription found no
     motion (None when it is already collocation, or no grid gives a motion that keeps out of the
     surfaces and the body on every dense sample: collocation holds its rows at nodes and
     midpoints only, and between them a coarse grid can cut a bench's corner). The result's task
     is the one solved (its `transcription` the grid's); `solver.transcription_fallback` says so,
-    and lists the grids tried before it (`grids_tried`: outcome, iterations, Ipopt time).
-    `motion(t)` → (q, q̇, q̈) (the paper's `dense` of `nearest`): each grid starts from it (at
-    most GRID_WARM_MAX_ITER iterations), then, unless `warm_only`, from its own IK guesses."""
+    and lists the grids tried before it (`grids_tried`: grid, outcome, iterations, Ipopt time, and
+    `warm_only`, the pass it was tried in). `motion(t)` → (q, q̇, q̈) (the paper's `dense` of
+    `nearest`): each grid starts from it (at most GRID_WARM_MAX_ITER iterations), then, unless
+    `warm_only`, from its own IK guesses. `tried`: the caller's list of the grids tried so far,
+    appended to, so that a second pass's result lists the first pass's grids too."""
     from liftsim.problem.errors import SolveFailed
     from liftsim.problem.structure import structure_key
     from liftsim.solve import CAPACITY_SUFFIX, get_solver
 
     if task.transcription.kind != "paper" or (warm_only and motion is None):
         return None
-    tried: list[dict] = []
+    tried = [] if tried is None else tried
     for n_nodes in COLLOCATION_NODES:
         grid = type(task).model_validate({**task.model_dump(mode="json"),
                                           "transcription": {"kind": "collocation", "n_nodes": n_nodes}})
@@ -149,13 +152,13 @@ def on_collocation_grid(task, solve_task: Callable, progress: Callable | None = 
         except SolveFailed as e:
             s = e.result["solver"]
             tried.append({"n_nodes": n_nodes, "outcome": s["outcome"], "iterations": s["iterations"],
-                          "solve_time_s": s["solve_time_s"]})
+                          "solve_time_s": s["solve_time_s"], "warm_only": warm_only})
             continue
         s = result["solver"]
         deepest = min(s.get("min_surface_clearance_m", 0.0), s.get("min_dense_clearance_m", 0.0))
         if deepest < -DENSE_CLEARANCE_TOL_M:
             tried.append({"n_nodes": n_nodes, "outcome": f"cuts a surface or the body by {-1000 * deepest:.1f} mm",
-                          "iterations": s["iterations"], "solve_time_s": s["solve_time_s"]})
+                          "iterations": s["iterations"], "solve_time_s": s["solve_time_s"], "warm_only": warm_only})
             continue
         s["transcription_fallback"] = {
             "from": task.transcription.model_dump(mode="json"), "to": {"kind": "collocation", "n_nodes": n_nodes},
@@ -164,7 +167,7 @@ def on_collocation_grid(task, solve_task: Callable, progress: Callable | None = 
                      + f"; this motion is the same task solved by direct collocation on {n_nodes} nodes"
                      + (", started from the paper transcription's nearest motion"
                         if s.get("initial_guess") == "warm:x_opt" else "")),
-            "grids_tried": tried,  # the coarser grids before it, not taken
+            "grids_tried": list(tried),  # the grids tried before it (both passes), not taken
         }
         return result
     return None

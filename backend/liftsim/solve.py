@@ -333,6 +333,7 @@ def solve_with_band(task, band_deg: float | None, progress: Callable[[dict], Non
         run, rt, relaxed = relax(once, built, rt, run)
         run["attempts"] = attempts0 + run["attempts"]
     bound_reason, bounds, continuation, x_near = None, None, None, None
+    grids: list[dict] = []  # the collocation grids tried and not taken, over both passes
     if not run["best"]["success"] and try_harder:
         from liftsim.problem.static_bound import impossible_reason
         from liftsim.continuation import continue_from_neighbours, nearest, on_collocation_grid
@@ -340,7 +341,8 @@ def solve_with_band(task, band_deg: float | None, progress: Callable[[dict], Non
         bound_reason, bounds = impossible_reason(rt)
         if bound_reason is None:  # the grid from the nearest motion first: a few dozen iterations when it converges
             x_near = nearest(run)
-            on_grid = on_collocation_grid(task, solve_task, progress, _motion(built, x_near, rt), warm_only=True)
+            on_grid = on_collocation_grid(task, solve_task, progress, _motion(built, x_near, rt), warm_only=True,
+                                          tried=grids)
             if on_grid is not None:
                 return _grid_answer(on_grid, run["attempts"], None, run["solve_time_s"])
             run, continuation = continue_from_neighbours(run, built, rt, progress, slot_solver)
@@ -391,9 +393,11 @@ def solve_with_band(task, band_deg: float | None, progress: Callable[[dict], Non
 
         x_then = nearest(run)  # a continuation's warm start may have come nearer; the same point failed
         on_grid = on_collocation_grid(task, solve_task, progress,
-                                      None if x_then is x_near else _motion(built, x_then, rt))
+                                      None if x_then is x_near else _motion(built, x_then, rt), tried=grids)
         if on_grid is not None:
             return _grid_answer(on_grid, attempts, continuation, total_solve)
+        if grids:  # no grid gave a motion either: what they spent is part of this failure
+            solver_info["grids_tried"] = grids
     result = build_result(rt, built, x_opt, solver_info)
     if observations(task):
         q = np.degrees(built.dense(x_opt, rt.P, [o.t_s for o in observations(task)])[0])

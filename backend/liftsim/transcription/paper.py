@@ -54,7 +54,7 @@ NODE_ONLY_OPTIONS = {"ipopt.max_iter": 150}
 # coin-or.github.io/Ipopt/OPTIONS.html, "Line Search") accepts the trial point after one
 # backtrack. A round still converges to Ipopt's tolerances and is checked on every sample after
 # it, so what can change is which local optimum a round reaches, not whether the motion holds the
-# limits (bench/bench_variants.py; CHANGELOG.md, "Rounds that no longer creep")
+# limits (bench/bench_round_options.py, "filter held"; CHANGELOG.md, "Rounds that no longer creep")
 SLOT_WARM_START_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-4,
                            "ipopt.warm_start_bound_push": 1e-4, "ipopt.warm_start_mult_bound_push": 1e-4,
                            "ipopt.warm_start_slack_bound_push": 1e-4, "ipopt.mumps_pivot_order": 5,

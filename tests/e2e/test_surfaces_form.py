@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from _live import CHROMIUM_ARGS, live_service
+from _live import chromium_page, live_service
 from liftsim.problem.task import normalise_task
 
 pytestmark = [pytest.mark.slow, pytest.mark.e2e]
@@ -21,20 +21,11 @@ def svc():
 
 @pytest.fixture
 def page(svc):
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
-        try:
-            pg = browser.new_page(viewport={"width": 1400, "height": 1000})
-            errors = []
-            pg.on("pageerror", lambda e: errors.append(str(e)))
-            pg.goto(svc.base_url + "/")
-            pg.wait_for_function(FORM_READY)
-            yield pg
-            assert not errors
-        finally:
-            browser.close()
+    with chromium_page() as (pg, errors):
+        pg.goto(svc.base_url + "/")
+        pg.wait_for_function(FORM_READY)
+        yield pg
+        assert not errors
 
 
 def _bench(page, top_cm: str, edge_cm: str) -> None:

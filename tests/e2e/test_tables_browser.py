@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from _live import CHROMIUM_ARGS, live_service
+from _live import chromium_page, live_service
 from analysis.synthetic import make_result, squat_lift
 from liftsim.analysis.compare import compare
 from liftsim.export.columns import display, heading, level
@@ -21,8 +21,6 @@ from liftsim.export.columns import display, heading, level
 pytestmark = [pytest.mark.slow, pytest.mark.e2e]
 
 REPO = Path(__file__).resolve().parents[2]
-CHROMIUM = "/usr/bin/chromium"
-ARGS = CHROMIUM_ARGS
 SWEEP_ID = "00000000-0000-4000-8000-000000000001"
 # (box.mass, end.y) -> LI, peak compression, min margin, peak torque ratio: one row per band
 BANDS = {(5.0, 1.0): (0.83, 2987.4, 0.0412, 0.612), (5.0, 1.37): (1.537, 4012.6, 0.0153, 0.873),
@@ -49,17 +47,9 @@ def svc():
 
 @pytest.fixture
 def page(svc):
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-        try:
-            pg = browser.new_page(viewport={"width": 1400, "height": 1000})
-            pg.errors = []
-            pg.on("pageerror", lambda e: pg.errors.append(str(e)))
-            yield pg
-        finally:
-            browser.close()
+    with chromium_page() as (pg, errors):
+        pg.errors = errors
+        yield pg
 
 
 def _table(page, selector: str) -> dict:

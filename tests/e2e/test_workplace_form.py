@@ -11,14 +11,13 @@ from pathlib import Path
 import httpx
 import pytest
 
-from _live import CHROMIUM_ARGS, live_service
+from _live import chromium_page, live_service
 from liftsim.model.population import percentile_subject
 from liftsim.problem.task import SEED_TASK, normalise_task
 from liftsim.problem.workplace import ankle_height_m, from_workplace, to_workplace
 
 pytestmark = [pytest.mark.slow, pytest.mark.e2e]
 
-ARGS = CHROMIUM_ARGS
 FORM_READY = "document.getElementById('field-box.mass')?.value === '9'"
 
 
@@ -30,20 +29,11 @@ def svc():
 
 @pytest.fixture
 def page(svc):
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=ARGS)
-        try:
-            pg = browser.new_page(viewport={"width": 1400, "height": 1000})
-            errors = []
-            pg.on("pageerror", lambda e: errors.append(str(e)))
-            pg.goto(svc.base_url + "/")
-            pg.wait_for_function(FORM_READY)
-            yield pg
-            assert not errors
-        finally:
-            browser.close()
+    with chromium_page() as (pg, errors):
+        pg.goto(svc.base_url + "/")
+        pg.wait_for_function(FORM_READY)
+        yield pg
+        assert not errors
 
 
 def _shown(page) -> dict:

@@ -3,7 +3,9 @@ than today's, beside today's in one process: iterations, objective and motion.
 
     .venv/bin/python bench/bench_round_options.py [--out docs/figures/round_options.md]
 
-Settings tried (each against "today"): "filter held", the rounds' line search without
+Settings tried (each against "today"): "residual checked", the paper transcription's solvers
+without fast_step_computation (transcription/paper.py FAST_STEP), so that Ipopt checks the
+residual of each linear solve, as before; "filter held", the rounds' line search without
 accept_after_max_steps (transcription/paper.py SLOT_WARM_START_OPTIONS), as the rounds were
 before it; "fill", a violated stretch also gets check times inside
 it, at most T/18 apart, besides its peaks and ends (fewer rounds, more slots in the first);
@@ -66,7 +68,11 @@ _TODAY_NEW_TIMES = refine.new_check_times
 @contextlib.contextmanager
 def setting(name: str):
     saved, saved_retry = dict(paper.SLOT_WARM_START_OPTIONS), dict(paper.SLOT_RETRY_OPTIONS)
-    if name == "filter held":
+    saved_node = dict(paper.NODE_ONLY_OPTIONS)
+    if name == "residual checked":
+        for opts in (paper.NODE_ONLY_OPTIONS, paper.SLOT_WARM_START_OPTIONS, paper.SLOT_RETRY_OPTIONS):
+            opts.pop("ipopt.fast_step_computation")
+    elif name == "filter held":
         for opts in (paper.SLOT_WARM_START_OPTIONS, paper.SLOT_RETRY_OPTIONS):
             opts.pop("ipopt.accept_after_max_steps")
     elif name == "fill":
@@ -75,24 +81,23 @@ def setting(name: str):
         paper.SLOT_WARM_START_OPTIONS.update({k: 1e-2 for k in ("ipopt.mu_init", "ipopt.warm_start_bound_push",
                                                                 "ipopt.warm_start_mult_bound_push",
                                                                 "ipopt.warm_start_slack_bound_push")})
-    for k in [k for k in solve._CACHE if "/slots/" in k]:  # slot solvers rebuilt with these options
-        del solve._CACHE[k]
+    solve._CACHE.clear()  # every solver rebuilt with these options
     try:
         yield
     finally:
         refine.new_check_times = _TODAY_NEW_TIMES
-        for opts, kept in ((paper.SLOT_WARM_START_OPTIONS, saved), (paper.SLOT_RETRY_OPTIONS, saved_retry)):
+        for opts, kept in ((paper.SLOT_WARM_START_OPTIONS, saved), (paper.SLOT_RETRY_OPTIONS, saved_retry),
+                           (paper.NODE_ONLY_OPTIONS, saved_node)):
             opts.clear()
             opts.update(kept)
-        for k in [k for k in solve._CACHE if "/slots/" in k]:
-            del solve._CACHE[k]
+        solve._CACHE.clear()
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="docs/figures/round_options.md")
     a = ap.parse_args(argv)
-    names = ["today", "filter held", "fill", "barrier 1e-2"]
+    names = ["today", "residual checked", "filter held", "fill", "barrier 1e-2"]
     rows = {n: [] for n in names}
     for n in names:
         with setting(n):

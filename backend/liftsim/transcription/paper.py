@@ -43,7 +43,14 @@ SLOT_MARGINS = (2e-3, np.radians(0.05), 5e-4, 5e-4)
 # converged solves on the floor-to-bench variants and the random-suite lifts take fewer
 # (bench/bench_variants.py, CHANGELOG.md); a guess still going at this budget is given up for the
 # next one rather than run to Ipopt's default
-NODE_ONLY_OPTIONS = {"ipopt.max_iter": 150}
+# No residual check of each search direction's linear solve (Ipopt's options reference,
+# coin-or.github.io/Ipopt/OPTIONS.html, fast_step_computation) for the paper transcription's
+# solvers: their KKT systems are small and MUMPS solves them accurately enough that the
+# floor-to-bench variants' motions are the same to rounding, for less time per iteration. Not for
+# the collocation grids: there it moved the local optima a continuation reaches
+# (bench/bench_round_options.py, "residual checked"; CHANGELOG.md)
+FAST_STEP = {"ipopt.fast_step_computation": "yes"}
+NODE_ONLY_OPTIONS = {"ipopt.max_iter": 150, **FAST_STEP}
 # METIS ordering in MUMPS for the slot solvers: each slot row couples all 25 control points,
 # and on their KKT systems METIS factorises in less CPU than MUMPS's automatic choice
 # with the same iterations (bench/bench_orderings.py); the node-only solver keeps the
@@ -58,7 +65,7 @@ NODE_ONLY_OPTIONS = {"ipopt.max_iter": 150}
 SLOT_WARM_START_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-4,
                            "ipopt.warm_start_bound_push": 1e-4, "ipopt.warm_start_mult_bound_push": 1e-4,
                            "ipopt.warm_start_slack_bound_push": 1e-4, "ipopt.mumps_pivot_order": 5,
-                           "ipopt.accept_after_max_steps": 1}
+                           "ipopt.accept_after_max_steps": 1, **FAST_STEP}
 # a round that has not converged in refine.ROUND_MAX_ITER iterations is solved again from the same
 # start with a larger barrier and pushes: far from the previous solution (a box that must go round
 # a corner it went through) μ₀ = 10⁻⁴ holds the iterates at the old active set; on the

@@ -140,6 +140,14 @@ class LiveService:
                     raise TimeoutError(f"job {job_id} still {job['status']} after {timeout_s} s\n{self.logs()}")
                 time.sleep(0.1)
 
+    def solved(self, task: dict, timeout_s: float = 300) -> tuple[str, dict]:
+        """(job id, result) of `task`, submitted and waited for; fails unless the job succeeded."""
+        with self.client() as c:
+            job_id = c.post("/api/v1/jobs", json=task).raise_for_status().json()["id"]
+            job = self.wait_for_job(job_id, timeout_s=timeout_s)
+            assert job["status"] == "succeeded", job
+            return job_id, c.get(f"/api/v1/jobs/{job_id}/result").raise_for_status().json()
+
 
 def wait_http(url: str, proc: subprocess.Popen | None = None, timeout_s: float = 60) -> None:
     deadline = time.monotonic() + timeout_s

@@ -4,7 +4,6 @@ before it (solver.transcription_fallback, paper_iterations; liftsim/continuation
 
 from __future__ import annotations
 
-import httpx
 import pytest
 
 from _live import chromium_page, live_service
@@ -18,10 +17,7 @@ HARD = {**FLOOR_TO_BENCH, "box": {**FLOOR_TO_BENCH["box"], "mass": 16.0}, "end":
 
 def test_the_solver_details_say_the_grid_answered_and_what_the_paper_spent():
     with live_service(n_workers=1) as svc:
-        with httpx.Client(base_url=svc.base_url) as c:
-            job_id = c.post("/api/v1/jobs", json=HARD).raise_for_status().json()["id"]
-        assert svc.wait_for_job(job_id, timeout_s=300)["status"] == "succeeded"
-        result = httpx.get(f"{svc.base_url}/api/v1/jobs/{job_id}/result").raise_for_status().json()
+        job_id, result = svc.solved(HARD)
         s = result["solver"]
         assert result["task"]["transcription"]["kind"] == "collocation"
         with chromium_page() as (page, errors):

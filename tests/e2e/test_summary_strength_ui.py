@@ -43,10 +43,7 @@ def _line_height(page) -> float:
 @pytest.fixture(scope="module")
 def solved():
     with live_service(n_workers=1) as svc:
-        with httpx.Client(base_url=svc.base_url) as c:
-            job_id = c.post("/api/v1/jobs", json=SEED_TASK).raise_for_status().json()["id"]
-        assert svc.wait_for_job(job_id, timeout_s=300)["status"] == "succeeded"
-        result = httpx.get(f"{svc.base_url}/api/v1/jobs/{job_id}/result").raise_for_status().json()
+        job_id, result = svc.solved(SEED_TASK)
         yield svc, job_id, result
 
 

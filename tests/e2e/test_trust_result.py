@@ -9,7 +9,6 @@ import copy
 import json
 import re
 
-import httpx
 import pytest
 
 from _live import chromium_page, live_service
@@ -25,19 +24,9 @@ def svc():
         yield s
 
 
-def _solved(svc, task: dict) -> tuple[str, dict]:
-    """(job id, result) of `task`, submitted to the live service and waited for."""
-    with httpx.Client(base_url=svc.base_url) as c:
-        job_id = c.post("/api/v1/jobs", json=task).raise_for_status().json()["id"]
-    assert svc.wait_for_job(job_id)["status"] == "succeeded"
-    with httpx.Client(base_url=svc.base_url) as c:
-        result = c.get(f"/api/v1/jobs/{job_id}/result").raise_for_status().json()
-    return job_id, result
-
-
 @pytest.fixture(scope="module")
 def job(svc):
-    return _solved(svc, SEED_TASK)
+    return svc.solved(SEED_TASK)
 
 
 @pytest.fixture
@@ -116,7 +105,7 @@ def test_li_bands_have_their_own_colours_and_a_lift_few_women_can_do_is_red(svc,
 
 def test_balance_is_the_centre_of_pressure_and_the_tma_is_not_a_red_failure(svc, page):
     # the seed lift under the seed's ankle objective: its TMA (body without the box) behind the heel, balanced
-    job_id, result = _solved(svc, {**SEED_TASK, "objective": "ankle_torque"})
+    job_id, result = svc.solved({**SEED_TASK, "objective": "ankle_torque"})
     bal = result["analysis"]["balance"]
     assert bal["min_margin_m"] < 0 < bal["min_cop_margin_m"]
     _open(page, svc, job_id)

@@ -71,6 +71,11 @@ def test_a_grid_that_answers_in_the_second_pass_lists_the_first_pass_grids(monke
     listed = [(g["n_nodes"], g["warm_only"]) for g in result["solver"]["transcription_fallback"]["grids_tried"]]
     assert listed == [(n, True) for n in COLLOCATION_NODES] + [(n, False) for n in COLLOCATION_NODES[:-1]]
     assert all(g["iterations"] == 7 for g in result["solver"]["transcription_fallback"]["grids_tried"])
+    from liftsim.cli.solve import _fallback_line  # `liftsim solve` names each grid and its pass
+
+    line = _fallback_line(result["solver"])[0]
+    assert line.count("from the nearest motion") == len(COLLOCATION_NODES), line
+    assert line.count("-node grid") == len(listed), line
 
 
 @pytest.mark.slow

@@ -22,12 +22,13 @@ def _fail(code: int, msg: str) -> int:
 
 def _fallback_line(s: dict) -> list[str]:
     """For a result the collocation grid gave: the note, the paper transcription's attempts before
-    it, and the coarser grids not taken (solver.transcription_fallback); else nothing."""
+    it, and the grids tried and not taken, in either pass (solver.transcription_fallback); else
+    nothing."""
     fallback = s.get("transcription_fallback")
     if not fallback:
         return []
-    grids = "".join(f"; the {g['n_nodes']}-node grid: {g['outcome']} ({g['iterations']} iterations)"
-                    for g in fallback.get("grids_tried", []))
+    grids = "".join(f"; the {g['n_nodes']}-node grid{' from the nearest motion' if g.get('warm_only') else ''}: "
+                    f"{g['outcome']} ({g['iterations']} iterations)" for g in fallback.get("grids_tried", []))
     return [f"fallback    {fallback['note']}; the paper transcription's {s.get('paper_iterations', 0)} iterations "
             f"took {s.get('paper_solve_time_s', 0.0):.3f} s{grids}"]
 

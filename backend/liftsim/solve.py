@@ -10,6 +10,7 @@ Every result, a failed one included, carries its `analysis` (liftsim.analysis.an
 from __future__ import annotations
 
 import functools
+import itertools
 import time
 from typing import Any, Callable
 
@@ -19,6 +20,7 @@ from liftsim import refine
 from liftsim.failure_words import unbalanced_without
 from liftsim.analysis import analyse
 from liftsim.problem import constraints as con
+from liftsim.problem.clearance import SURFACE_ENDS, obstacle_ends
 from liftsim.problem.errors import SolveFailed
 from liftsim.problem.observed import adjusted, band_stages, moved_targets, observations
 from liftsim.problem.reach import check_reach
@@ -36,6 +38,10 @@ _CACHE: dict[str, Transcription] = {}
 MAX_ATTEMPTS = 3  # deterministic multistart: fallback initial guesses only after a failure
 
 
+# the surface sets whose check-slot solvers `prepare` builds: both surfaces obstacles, only the
+# end's (a lift from the floor) and only the start's (a lift to the floor or under a shelf);
+# a task with neither builds its own on first use
+ENDS_PREPARED = (SURFACE_ENDS, ("end",), ("start",))
 CAPACITY_SUFFIX = "capacity"  # a key's last part when the solver has the strength rows (problem/capacity.py)
 
 
@@ -45,12 +51,15 @@ def _split_capacity(key: str) -> tuple[str, bool]:
     return (head, True) if last == CAPACITY_SUFFIX else (key, False)
 
 
-def _slots_key(key: str, n_slots: int, retry: bool = False) -> str:
+def _slots_key(key: str, n_slots: int, retry: bool = False, ends: tuple[str, ...] = SURFACE_ENDS) -> str:
     """The key of a check-slot solver that limit_checks "adaptive" re-solves with (`retry`: the
-    one with a larger barrier for a round that did not converge, liftsim.refine)."""
+    one with a larger barrier for a round that did not converge, liftsim.refine; `ends`: the
+    surfaces whose clearance rows it carries, clearance.obstacle_ends; "no_start" and so on name
+    those it leaves out)."""
     key, capacity = _split_capacity(key)
     kind, n_nodes, family, _ = parse_structure_key(key)
     return (f"{kind}/{n_nodes}/{family}/slots/{n_slots}" + ("/retry" if retry else "")
+            + "".join(f"/no_{end}" for end in SURFACE_ENDS if end not in ends)
             + (f"/{CAPACITY_SUFFIX}" if capacity else ""))
 
 
@@ -66,7 +75,8 @@ def get_solver(key: str) -> tuple[Transcription, bool]:
     if kind == "paper":
         built = paper.Paper(tma_constraint=tma, dense_limits=extra == ("dense",),
                             n_slots=int(extra[1]) if extra[:1] == ("slots",) else 0, capacity=capacity,
-                            retry=extra[2:3] == ("retry",))
+                            retry="retry" in extra[2:],
+                            surface_ends=tuple(end for end in SURFACE_ENDS if f"no_{end}" not in extra[2:]))
     elif kind == "collocation":
         built = collocation.Collocation(n_nodes=n_nodes, tma_constraint=tma, capacity=capacity)
     else:
@@ -93,12 +103,12 @@ def _run(built: Transcription, x0, P, bounds, progress, max_iter: int | None = N
 def prepare(key: str) -> None:
     """Build the solvers a task of structure `key` uses, before any job pays for them: the NLP
     itself and, for limit_checks "adaptive", every check-slot solver (liftsim.refine; the seed
-    lift's constraint generation needs the larger one). Each is a fraction of a second to build
-    (docs/engine.md, "Speed")."""
+    lift's constraint generation needs the larger one), for each surface set of ENDS_PREPARED.
+    Each is a fraction of a second to build (docs/engine.md, "Speed")."""
     get_solver(key)
     if parse_structure_key(_split_capacity(key)[0])[3] == ("adaptive",):
-        for n_slots in refine.SLOT_SIZES:
-            get_solver(_slots_key(key, n_slots))
+        for n_slots, ends in itertools.product(refine.SLOT_SIZES, ENDS_PREPARED):
+            get_solver(_slots_key(key, n_slots, ends=ends))
 
 
 def warm_guess(initial_guess: dict | None, key: str, built: Transcription) -> tuple[np.ndarray | None, str]:
@@ -131,15 +141,16 @@ def _guesses(built: Transcription, rt, x_warm):
         yield "ik", x0
 
 
-def slot_solver_of(key: str, on_build: Callable[[float], None] | None = None):
-    """For limit_checks "adaptive": n → the compiled check-slot solver with n slots (liftsim.refine),
+def slot_solver_of(key: str, on_build: Callable[[float], None] | None = None, ends: tuple[str, ...] = SURFACE_ENDS):
+    """For limit_checks "adaptive": n → the compiled check-slot solver with n slots (liftsim.refine)
+    that carries the clearance rows of the surfaces `ends` (a task's clearance.obstacle_ends),
     built on first use (`on_build` gets its build time); None for any other structure."""
     if parse_structure_key(_split_capacity(key)[0])[3] != ("adaptive",):
         return None
 
     def slot_solver(n_slots: int, retry: bool = False) -> Transcription:
         t_build = time.perf_counter()
-        b, reused = get_solver(_slots_key(key, n_slots, retry))
+        b, reused = get_solver(_slots_key(key, n_slots, retry, ends))
         if not reused and on_build is not None:
             on_build(time.perf_counter() - t_build)
         return b
@@ -310,12 +321,12 @@ def solve_with_band(task, band_deg: float | None, progress: Callable[[dict], Non
     built, reused = get_solver(key)
     build_time_s = 0.0 if reused else time.perf_counter() - t_build
     slot_builds: list[float] = []
-    slot_solver = slot_solver_of(key, slot_builds.append)
+    slot_solver = slot_solver_of(key, slot_builds.append, obstacle_ends(rt.P))
     x_warm, guess_note = warm_guess(initial_guess, key, built)
     relaxed = None
     if capacity == "held" and rt.strength_held:
         read_key = structure_key(task)
-        read = (get_solver(read_key)[0], slot_solver_of(read_key, slot_builds.append))
+        read = (get_solver(read_key)[0], slot_solver_of(read_key, slot_builds.append, obstacle_ends(rt.P)))
         from liftsim.capacity_search import held_run
 
         run, rt = held_run(solve_guesses, built, rt, resolve(task, band_deg), read, x_warm, multistart, progress,

@@ -35,6 +35,7 @@ from liftsim.calibrate.trials import Trial, subject_of
 from liftsim.measure.compare import N_COMPARE, normalised
 from liftsim.measure.format import SEGMENTS
 from liftsim.measure.motion import segment_angles_from_q
+from liftsim.problem.clearance import obstacle_ends
 from liftsim.problem.default_weights import HUMAN_LIFT_WEIGHTS
 from liftsim.problem.objectives import objective_spec
 from liftsim.problem.resolved import resolve
@@ -69,7 +70,8 @@ def _solve(trial: Trial, weights: dict[str, float], x0, ik_fallback: bool):
     rt = resolve({**trial.task, "objective": {"weights": dict(weights)}})
     key = solve.structure_key(rt.task)
     built, _ = solve.get_solver(key)
-    run = solve.solve_guesses(built, rt, x0, slot_solver=solve.slot_solver_of(key), ik_fallback=ik_fallback)
+    run = solve.solve_guesses(built, rt, x0, slot_solver=solve.slot_solver_of(key, ends=obstacle_ends(rt.P)),
+                              ik_fallback=ik_fallback)
     trial.n_solves += len(run["attempts"])
     trial.n_cold += sum(a["initial_guess"] != "warm:x_opt" for a in run["attempts"])
     return rt, built, run["best"]

@@ -23,6 +23,7 @@ import numpy as np
 
 from liftsim.model.body import BODIES, POINTS, seg_param
 from liftsim.problem.params import PARAM_INDEX
+from liftsim.problem.surfaces import INACTIVE
 
 # Body segments checked against the box (seed eqs. (20)–(22) use the "body line"): the whole
 # shank, thigh, trunk and head axes. Arms are excluded: the hands hold the box by its sides.
@@ -35,6 +36,21 @@ SURFACE_ITEMS: tuple[str, ...] = ("box", "shank", "thigh", "trunk", "head", "upp
 CLEARANCES: tuple[str, ...] = COLLISION_SEGMENTS + tuple(f"{item} above the {end} surface"
                                                          for end in ("start", "end") for item in SURFACE_ITEMS)
 N_CLEARANCES = len(CLEARANCES)
+SURFACE_ENDS: tuple[str, ...] = ("start", "end")
+
+
+def clearance_rows(ends: tuple[str, ...] = SURFACE_ENDS) -> tuple[int, ...]:
+    """Indices into CLEARANCES of the box against the body and of every item against the
+    surfaces of `ends` (all of them by default)."""
+    return tuple(i for i, name in enumerate(CLEARANCES)
+                 if name in COLLISION_SEGMENTS or any(name.endswith(f" the {end} surface") for end in ends))
+
+
+def obstacle_ends(P: np.ndarray) -> tuple[str, ...]:
+    """The ends ("start", "end") whose surface is an obstacle in parameters P: the others carry
+    the inactive region (problem/surfaces.py INACTIVE), whose clearance rows never bind."""
+    regions = np.asarray(P, dtype=float)[PARAM_INDEX["surfaces"]].reshape(2, 3)
+    return tuple(end for end, r in zip(SURFACE_ENDS, regions) if not np.allclose(r, INACTIVE))
 
 # each segment axis from one joint point to the next (the head from the shoulder along the trunk)
 _AXES = {"shank": ("ankle", "knee"), "thigh": ("knee", "hip"), "trunk": ("hip", "shoulder"),

@@ -26,6 +26,7 @@ import numpy as np
 from liftsim.problem import capacity as cap
 from liftsim.problem import constraints as con
 from liftsim.problem import objectives as obj
+from liftsim.problem.clearance import SURFACE_ENDS, clearance_rows
 from liftsim.result import evaluate_task
 from liftsim.transcription.common import Constraints, Transcription, ik_pairs_lazy, via_postures
 from liftsim.transcription.local import LocalCalls
@@ -268,10 +269,10 @@ def _slot_bound(value, free_value, rows_per_slot: int, n_slots: int):
     return bound
 
 
-def _slot_clearance_bound(margin_m: float, n_slots: int):
-    """The collision slots' lower bound: `margin_m` for the box against the body; the surface
-    rows as at a node at the slot's time (constraints.clearance_lower_bounds_at: their own
-    smoothing keeps them about 1 mm clear, no margin added); free for the slots not in use."""
+def _slot_clearance_bound(margin_m: float, n_slots: int, rows: tuple[int, ...]):
+    """The collision slots' lower bound on clearance rows `rows`: `margin_m` for the box against
+    the body; the surface rows as at a node at the slot's time (constraints.clearance_lower_bounds_at:
+    their own smoothing keeps them about 1 mm clear, no margin added); free for the slots not in use."""
     nb = len(con.COLLISION_SEGMENTS)
 
     def bound(rt, ctx):
@@ -279,7 +280,7 @@ def _slot_clearance_bound(margin_m: float, n_slots: int):
         lb = np.full((n_slots, con.N_CLEARANCES), -np.inf)
         lb[: len(times)] = con.clearance_lower_bounds_at(times / rt.duration)
         lb[: len(times), :nb] = margin_m
-        return lb.ravel()
+        return lb[:, rows].ravel()
     return bound
 
 
@@ -291,9 +292,15 @@ class Paper(Transcription):
     n_nodes = N_SEQUENCES
 
     def __init__(self, *, tma_constraint: bool = False, dense_limits: bool = False, n_slots: int = 0,
-                 capacity: bool = False, retry: bool = False):
+                 capacity: bool = False, retry: bool = False, surface_ends: tuple[str, ...] = SURFACE_ENDS):
         t0 = time.perf_counter()
         self.n_slots = n_slots
+        # a check slot carries the clearance rows of the surfaces that are obstacles in its tasks
+        # only (`surface_ends`; clearance.obstacle_ends): the others hold the inactive region and
+        # never bind, and each row costs every iteration (docs/transcriptions.md). The rows at the
+        # time sequences stay, every one: the barrier terms of those left out would steer the
+        # solve, and some motions moved (CHANGELOG.md)
+        self.slot_clearance_rows = clearance_rows(surface_ends)
         self._s_check = check_times_normalised() if dense_limits else None
         x = ca.MX.sym("x", 5 * N_CONTROL + 5 * N_SEQUENCES)
         P = ca.MX.sym("P", con.N_PARAMS)
@@ -362,7 +369,9 @@ class Paper(Transcription):
                   _slot_bound(lambda rt: _scaled_torque_limits(rt)[1] * (1 - m_tau), np.inf, 5, n_slots))
             g.add("rom_slots", QS, _slot_bound(lambda rt: rt.rom_lo + m_q, -np.inf, 5, n_slots),
                   _slot_bound(lambda rt: rt.rom_hi - m_q, np.inf, 5, n_slots))
-            g.add("collision_slots", coll_s, _slot_clearance_bound(m_coll, n_slots), np.inf)
+            keep = list(self.slot_clearance_rows)
+            g.add("collision_slots", [c[keep] for c in coll_s],
+                  _slot_clearance_bound(m_coll, n_slots, self.slot_clearance_rows), np.inf)
             g.add("cop_slots", cop_s, _slot_bound(lambda rt: np.full(2, con.balance_lower_bound(rt, m_cop)),
                                                   -np.inf, 2, n_slots), np.inf)
             if capacity:
@@ -372,7 +381,8 @@ class Paper(Transcription):
         f = sum(local(_cost_function(), q=Q[:, j], qdd=QDD[:, j], tau=TAU[:, j], P=P, s=s_nodes[j])["cost"]
                 for j in range(N_SEQUENCES))
         name = "paper" + ("_tma" if tma_constraint else "") + ("_dense" if dense_limits else "") \
-            + (f"_slots{n_slots}" if n_slots else "") + ("_retry" if retry else "") + ("_capacity" if capacity else "")
+            + (f"_slots{n_slots}" if n_slots else "") + ("_retry" if retry else "") + ("_capacity" if capacity else "") \
+            + "".join(f"_no_{end}" for end in SURFACE_ENDS if n_slots and end not in surface_ends)
         self.x_blocks = {"control_points": slice(0, 5 * N_CONTROL), "tau": slice(5 * N_CONTROL, x.shape[0])}
         if n_slots:  # re-solves from a converged solution and its multipliers (liftsim.refine)
             options = SLOT_RETRY_OPTIONS if retry else SLOT_WARM_START_OPTIONS

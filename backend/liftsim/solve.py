@@ -321,12 +321,13 @@ def solve_with_band(task, band_deg: float | None, progress: Callable[[dict], Non
     built, reused = get_solver(key)
     build_time_s = 0.0 if reused else time.perf_counter() - t_build
     slot_builds: list[float] = []
-    slot_solver = slot_solver_of(key, slot_builds.append, obstacle_ends(rt.P))
+    ends = obstacle_ends(rt.P)  # the surfaces whose clearance rows the check slots carry
+    slot_solver = slot_solver_of(key, slot_builds.append, ends)
     x_warm, guess_note = warm_guess(initial_guess, key, built)
     relaxed = None
     if capacity == "held" and rt.strength_held:
         read_key = structure_key(task)
-        read = (get_solver(read_key)[0], slot_solver_of(read_key, slot_builds.append, obstacle_ends(rt.P)))
+        read = (get_solver(read_key)[0], slot_solver_of(read_key, slot_builds.append, ends))
         from liftsim.capacity_search import held_run
 
         run, rt = held_run(solve_guesses, built, rt, resolve(task, band_deg), read, x_warm, multistart, progress,
